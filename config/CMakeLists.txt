@@ -1,0 +1,3 @@
+# config/: the station file format and its loader (toml++).
+file(GLOB config_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+fastrack_library(fastrack_config SOURCES ${config_sources} PRIVATE tomlplusplus::tomlplusplus)

@@ -1,0 +1,1 @@
+# controller/: stationd and its journal

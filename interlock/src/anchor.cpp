@@ -1,0 +1,1 @@
+#include <fastrack/fusion/types.hpp>
