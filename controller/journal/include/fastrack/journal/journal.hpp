@@ -1,0 +1,79 @@
+// The station journal: an SQLite 3 database in WAL mode that records every
+// cycle, every fastening result and the interlock's events, and that tells a
+// restarted stationd where the interrupted cycle stands.
+//
+// Durability: results and cycle rows are committed with synchronous=FULL (the
+// WAL is fsynced before the call returns: a committed result survives a crash
+// of the process and of the machine). Events run at synchronous=NORMAL: they
+// survive a crash of the process; a power loss may lose the last few events,
+// never a result, and the database stays consistent either way.
+//
+// One Journal is one connection: use it from one thread.
+#pragma once
+
+#include <fastrack/journal/records.hpp>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+struct sqlite3;
+
+namespace fastrack::journal {
+
+/// what() reads "PATH: what failed: SQLite's message".
+class JournalError : public std::runtime_error {
+public:
+  JournalError(const std::filesystem::path& path, const std::string& what,
+               const std::string& sqlite_message);
+  const std::filesystem::path& path() const { return path_; }
+
+private:
+  std::filesystem::path path_;
+};
+
+class Journal {
+public:
+  static constexpr int kSchemaVersion = 1;
+
+  /// Opens the journal at `path`, creating it (and its schema) when it does
+  /// not exist. Throws JournalError for a database of another schema version,
+  /// a database that is not a journal, or any SQLite error.
+  explicit Journal(const std::filesystem::path& path);
+  ~Journal();
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+
+  /// A new open cycle; returns its id.
+  std::int64_t start_cycle(const std::string& station, const std::vector<std::string>& sequence,
+                           TimeNs started);
+  /// Committed (and synced) before it returns.
+  void record_fastening(const FasteningRecord& fastening);
+  void record_event(const EventRecord& event);
+  /// state must be Complete or Aborted.
+  void end_cycle(std::int64_t cycle, TimeNs ended, CycleState state);
+
+  /// The last cycle never ended, if any.
+  std::optional<OpenCycle> open_cycle() const;
+
+  std::optional<CycleRecord> cycle(std::int64_t id) const;
+  std::vector<FasteningRecord> fastenings(std::int64_t cycle) const;
+  std::vector<EventRecord> events(std::optional<std::int64_t> cycle) const;
+
+private:
+  class Statement;
+  void exec(const char* sql, const char* what) const;
+  void create_or_check_schema();
+
+  std::filesystem::path path_;
+  sqlite3* db_ = nullptr;
+  std::unique_ptr<Statement> insert_fastening_;
+  std::unique_ptr<Statement> insert_event_;
+};
+
+} // namespace fastrack::journal

@@ -1,0 +1,194 @@
+// The interlock: the station's sequence policy as a pure state machine
+// (architecture.md, "The interlock policy"). It turns tracker output, link
+// health, tool-controller feedback and operator commands into one ToolCommand
+// and a list of events. No I/O, no clock (every input carries its time), no
+// allocation per update once constructed.
+//
+// The tool is enabled only when, at the same time: a cycle is active; no alarm
+// is latched and no fault is active; the tool controller is READY; the due
+// bolt's Pset/torque were written and read back; the previous result's
+// fastening motion has ended; the tip lies in the due bolt's tolerance shape
+// with the tool axis in its cone; and every live hypothesis puts the tip at the
+// due bolt. The first condition that fails is the DisableReason.
+//
+// A rundown (RUNNING seen while enabled) keeps the tool enabled until its
+// result, whatever the tip does. Faults during a rundown:
+//   - Modbus error, tool link stale, tool FAULT bit, Pset mismatch: end it at
+//     once (we cannot see or trust the tool controller any more);
+//   - IMU/balancer stale, tracker invalid or diverged: do not cut it. The
+//     position was verified when it started, and cutting a started rundown
+//     leaves a half-tightened joint; the fault is raised at once and keeps the
+//     tool disabled after the result.
+// Fault recovery:
+//   - clear by themselves when the condition clears: ImuStale, BalancerStale,
+//     ToolLinkStale, TrackerInvalid, TrackerDiverged;
+//   - need the condition cleared and then FaultReset: ModbusError (cleared by
+//     a successful transaction after it), ToolFault (FAULT bit off),
+//     ConfigMismatch and ResultMissing (cleared by the reset itself).
+//   A Modbus error or a Pset mismatch also drops the Pset confirmation: the
+//   tool is enabled again only after a fresh readback of the due bolt.
+// Alarms (NokLimit, Bypass, RunningDisabled) latch until AlarmAcknowledge;
+// acknowledging a NokLimit gives the same bolt a fresh set of retries.
+#pragma once
+
+#include <fastrack/config/station.hpp>
+#include <fastrack/fusion/types.hpp>
+#include <fastrack/interlock/events.hpp>
+#include <fastrack/interlock/inputs.hpp>
+#include <fastrack/interlock/tolerance.hpp>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace fastrack::interlock {
+
+struct InterlockParams {
+  config::InterlockConfig config;       ///< staleness limits and retries from the station file
+  double max_tip_sigma_m = 0.02;        ///< tracker diverged above this 1-σ tip uncertainty, m
+  double live_hypothesis_weight = 1e-3; ///< hypotheses at or below this weight are dead
+  double visit_exit_margin_m = 0.003;   ///< a visit at a bolt ends this far outside its shape, m
+  double disable_grace_ms = 300.0;      ///< RUNNING or an IMU fastening this soon after enable
+                                        ///< dropped is the end of the enabled rundown, not a bypass
+  double result_timeout_ms = 2000.0;    ///< RUNNING off without a result for this long: fault
+};
+
+/// Everything a status page shows.
+struct InterlockStatus {
+  bool cycle_active = false;
+  int sequence_index = -1; ///< due position in the sequence, -1 without a cycle
+  BoltIndex due_bolt = kNoBolt;
+  int bolts_done = 0;
+  int sequence_length = 0;
+  bool enabled = false;
+  DisableReason reason = DisableReason::NoCycle;
+  bool rundown = false;
+  bool pset_confirmed = false;
+  int nok_count = 0; ///< NOK results at the due bolt since it became due (or ack)
+  int retries_left = 0;
+  std::uint32_t faults = 0; ///< FaultKind bits
+  AlarmKind alarm = AlarmKind::None;
+  BoltIndex bolt_at = kNoBolt; ///< bolt whose shape holds the tip (visit), or none
+};
+
+class Interlock {
+public:
+  /// Copies what it needs of `station`; throws std::invalid_argument if the
+  /// sequence names a bolt the station does not have.
+  Interlock(const config::Station& station, const InterlockParams& params);
+  /// Params from station.interlock, the rest at their defaults.
+  explicit Interlock(const config::Station& station);
+
+  // Each update returns the events it produced; the span is valid until the next update.
+
+  /// One tracker output; `links` are the links' last-sample times at `now`.
+  std::span<const Event> update_track(const TrackState& track, TimeNs now, const LinkTimes& links);
+  /// Periodic check (the watchdog timer): staleness and result timeout even when no sample comes.
+  std::span<const Event> update_links(TimeNs now, const LinkTimes& links);
+  /// Tool-controller inputs; each also counts as a successful transaction at its time.
+  std::span<const Event> update_tool_status(const ToolStatus& status);
+  std::span<const Event> update_pset_readback(const PsetReadback& readback);
+  std::span<const Event> update_tool_result(const ToolResult& result);
+  /// A failed Modbus transaction (timeout, exception, connection lost).
+  std::span<const Event> update_tool_error(TimeNs t, int code);
+  std::span<const Event> update_command(OperatorCommand command, TimeNs t);
+  /// Starts a cycle with the sequence positions in `ok_positions` already OK
+  /// (journal recovery); the due bolt is the first position not OK. Ends an
+  /// active cycle first. Positions outside the sequence are ignored.
+  std::span<const Event> resume_cycle(TimeNs t, std::span<const int> ok_positions);
+
+  const ToolCommand& command() const { return command_; }
+  InterlockStatus status() const;
+  /// Per sequence position: 1 when that bolt is OK in the current cycle.
+  std::span<const std::uint8_t> done() const { return done_; }
+  /// Events that did not fit in one update's buffer (should stay 0).
+  std::size_t dropped_events() const { return dropped_; }
+  const std::vector<BoltTarget>& targets() const { return targets_; }
+  const std::vector<BoltIndex>& sequence() const { return sequence_; }
+
+private:
+  static constexpr std::size_t kMaxEventsPerUpdate = 32;
+
+  void begin(TimeNs t);
+  std::span<const Event> finish();
+  Event& emit(EventKind kind);
+  void evaluate();
+  DisableReason first_failing() const;
+  void apply(DisableReason reason);
+  void refresh_link_faults();
+  void raise(FaultKind f);
+  void clear(FaultKind f);
+  bool has(FaultKind f) const { return (faults_ & bit(f)) != 0; }
+  void raise_alarm(AlarmKind a);
+  void start_cycle(CycleSource source);
+  void end_cycle(CycleSource source);
+  void advance();
+  void request_pset();
+  void end_rundown();
+  void update_visit();
+  void merge_links(const LinkTimes& links);
+  bool in_disable_grace() const;
+  BoltIndex due_bolt() const;
+  bool unambiguous_at(BoltIndex bolt) const;
+
+  // Derived once (VQF-style coefficients).
+  InterlockParams params_;
+  std::vector<BoltTarget> targets_; ///< per Station::bolts index
+  std::vector<BoltIndex> sequence_; ///< per sequence position
+  TimeNs imu_stale_ns_ = 0;
+  TimeNs balancer_stale_ns_ = 0;
+  TimeNs tool_stale_ns_ = 0;
+  TimeNs grace_ns_ = 0;
+  TimeNs result_timeout_ns_ = 0;
+
+  // Cycle.
+  bool cycle_active_ = false;
+  int position_ = -1; ///< due sequence position
+  std::vector<std::uint8_t> done_;
+  int nok_count_ = 0;
+
+  // Tool controller.
+  bool pset_confirmed_ = false;
+  bool tool_ready_ = false;
+  bool tool_running_ = false;
+  bool tool_fault_bit_ = false;
+  bool rundown_ = false;
+  TimeNs running_fell_at_ = kNever;
+  int armed_position_ = -1; ///< position enabled since the last result, -1 none
+  bool result_hold_ = false;
+  bool have_result_seq_ = false;
+  std::uint32_t last_result_seq_ = 0;
+  TimeNs modbus_error_at_ = kNever;
+
+  // Output.
+  ToolCommand command_;
+  DisableReason reason_ = DisableReason::NoCycle;
+  TimeNs disabled_at_ = kNever;
+  AlarmKind alarm_ = AlarmKind::None;
+  std::uint32_t faults_ = 0;
+
+  // Latest tracker output, summarised (no copy of the hypotheses).
+  bool have_track_ = false;
+  Eigen::Vector3d tip_{0, 0, 0};
+  Eigen::Vector3d tool_axis_{0, 0, 1};
+  bool fastening_ = false;
+  bool in_holder_known_ = false;
+  bool in_holder_ = false;
+  bool single_hypothesis_ = true;
+  BoltIndex hypotheses_bolt_ = kNoBolt; ///< the tip bolt all live hypotheses agree on
+  bool hypotheses_agree_ = true;
+  double confidence_ = 1.0; ///< weight share at the due bolt (else visit_)
+  BoltIndex visit_ = kNoBolt;
+
+  LinkTimes links_;
+  TimeNs now_ = kNever;
+
+  std::array<Event, kMaxEventsPerUpdate> events_{};
+  std::size_t event_count_ = 0;
+  std::size_t dropped_ = 0;
+  Event overflow_{};
+};
+
+} // namespace fastrack::interlock

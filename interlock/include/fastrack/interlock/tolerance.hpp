@@ -1,0 +1,36 @@
+// The tolerance shape of one bolt (architecture.md, "The interlock policy"):
+// a sphere around the bolt, or a cylinder along the bolt axis, plus a cone of
+// allowed tool axes around the bolt axis.
+#pragma once
+
+#include <fastrack/config/station.hpp>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+
+namespace fastrack::interlock {
+
+/// One bolt as the interlock sees it, derived once from a config::Bolt.
+struct BoltTarget {
+  Eigen::Vector3d position{0, 0, 0}; ///< B, fixed frame, m
+  Eigen::Vector3d axis{0, 0, 1};     ///< unit bolt axis (the tool z-axis when fastening)
+  config::ToleranceShape shape = config::ToleranceShape::Sphere;
+  double radius = 0.012;    ///< m
+  double half_length = 0.0; ///< m, cylinder only
+  double cos_angle = 0.0;   ///< cos(angle_deg): the tool-axis limit as a dot product
+  int pset = 0;
+  std::int32_t torque_cnm = 0; ///< torque_nm × 100, rounded (wire.md §3: 0.01 N·m)
+};
+
+BoltTarget make_target(const config::Bolt& bolt);
+
+/// Tip inside the position shape; `margin` (m) widens radius and half-length
+/// (used as hysteresis when deciding that a visit has ended).
+bool tip_inside(const BoltTarget& bolt, const Eigen::Vector3d& tip, double margin = 0.0);
+
+/// Tool axis within the angle tolerance of the bolt axis (direction matters:
+/// a tool pointing away from the bolt is not at it).
+bool axis_within(const BoltTarget& bolt, const Eigen::Vector3d& tool_axis);
+
+} // namespace fastrack::interlock

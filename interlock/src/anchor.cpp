@@ -1,1 +1,0 @@
-#include <fastrack/fusion/types.hpp>

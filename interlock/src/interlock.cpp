@@ -1,0 +1,329 @@
+// Construction, the enabling decision and the cycle bookkeeping. The input
+// handlers are in interlock_inputs.cpp.
+#include <fastrack/interlock/interlock.hpp>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace fastrack::interlock {
+
+namespace {
+
+TimeNs ms_to_ns(double ms) {
+  return static_cast<TimeNs>(ms * 1e6);
+}
+
+} // namespace
+
+Interlock::Interlock(const config::Station& station)
+    : Interlock(station, [&] {
+      InterlockParams p;
+      p.config = station.interlock;
+      return p;
+    }()) {}
+
+Interlock::Interlock(const config::Station& station, const InterlockParams& params)
+    : params_(params)
+    , imu_stale_ns_(ms_to_ns(params.config.imu_stale_ms))
+    , balancer_stale_ns_(ms_to_ns(params.config.balancer_stale_ms))
+    , tool_stale_ns_(ms_to_ns(params.config.tool_stale_ms))
+    , grace_ns_(ms_to_ns(params.disable_grace_ms))
+    , result_timeout_ns_(ms_to_ns(params.result_timeout_ms)) {
+  targets_.reserve(station.bolts.size());
+  for (const auto& b : station.bolts) {
+    targets_.push_back(make_target(b));
+  }
+  sequence_.reserve(station.sequence.size());
+  for (const auto& id : station.sequence) {
+    BoltIndex found = kNoBolt;
+    for (std::size_t i = 0; i < station.bolts.size(); ++i) {
+      if (station.bolts[i].id == id) {
+        found = static_cast<BoltIndex>(i);
+        break;
+      }
+    }
+    if (found == kNoBolt) {
+      throw std::invalid_argument("interlock: sequence names bolt \"" + id +
+                                  "\", which the station does not define");
+    }
+    sequence_.push_back(found);
+  }
+  done_.assign(sequence_.size(), 0);
+}
+
+InterlockStatus Interlock::status() const {
+  InterlockStatus s;
+  s.cycle_active = cycle_active_;
+  s.sequence_index = position_;
+  s.due_bolt = due_bolt();
+  for (auto d : done_) {
+    s.bolts_done += d != 0 ? 1 : 0;
+  }
+  s.sequence_length = static_cast<int>(sequence_.size());
+  s.enabled = command_.enable;
+  s.reason = reason_;
+  s.rundown = rundown_;
+  s.pset_confirmed = pset_confirmed_;
+  s.nok_count = nok_count_;
+  s.retries_left = cycle_active_ ? std::max(0, params_.config.nok_retries - nok_count_) : 0;
+  s.faults = faults_;
+  s.alarm = alarm_;
+  s.bolt_at = visit_;
+  return s;
+}
+
+BoltIndex Interlock::due_bolt() const {
+  return cycle_active_ && position_ >= 0 ? sequence_[static_cast<std::size_t>(position_)] : kNoBolt;
+}
+
+// --- the event buffer -------------------------------------------------------
+
+void Interlock::begin(TimeNs t) {
+  event_count_ = 0;
+  if (t > now_) {
+    now_ = t; // inputs from several sources may interleave slightly out of order
+  }
+}
+
+std::span<const Event> Interlock::finish() {
+  evaluate();
+  return {events_.data(), event_count_};
+}
+
+Event& Interlock::emit(EventKind kind) {
+  Event& e = event_count_ < events_.size() ? events_[event_count_++] : overflow_;
+  if (&e == &overflow_) {
+    ++dropped_;
+  }
+  e = Event{};
+  e.kind = kind;
+  e.t = now_;
+  e.bolt_at = visit_;
+  e.bolt_due = due_bolt();
+  e.sequence_index = cycle_active_ ? position_ : -1;
+  e.tip = tip_;
+  e.confidence = confidence_;
+  return e;
+}
+
+// --- the decision -----------------------------------------------------------
+
+bool Interlock::unambiguous_at(BoltIndex bolt) const {
+  return single_hypothesis_ || (hypotheses_agree_ && hypotheses_bolt_ == bolt);
+}
+
+DisableReason Interlock::first_failing() const {
+  if (!cycle_active_) {
+    return DisableReason::NoCycle;
+  }
+  if (alarm_ != AlarmKind::None) {
+    return DisableReason::Alarm;
+  }
+  if (rundown_) {
+    return DisableReason::None; // not cut: faults that must cut it ended it when raised
+  }
+  if (faults_ != 0) {
+    return DisableReason::Fault;
+  }
+  if (!tool_ready_) {
+    return DisableReason::ToolNotReady;
+  }
+  if (!pset_confirmed_) {
+    return DisableReason::PsetPending;
+  }
+  if (result_hold_) {
+    return DisableReason::ResultHold;
+  }
+  const BoltIndex due = due_bolt();
+  const BoltTarget& target = targets_[static_cast<std::size_t>(due)];
+  if (!have_track_ || !tip_inside(target, tip_)) {
+    return DisableReason::NotAtDueBolt;
+  }
+  if (!axis_within(target, tool_axis_)) {
+    return DisableReason::AngleOutOfTolerance;
+  }
+  if (!unambiguous_at(due)) {
+    return DisableReason::Ambiguous;
+  }
+  return DisableReason::None;
+}
+
+void Interlock::apply(DisableReason reason) {
+  const bool enable = reason == DisableReason::None;
+  reason_ = reason;
+  if (enable == command_.enable) {
+    return;
+  }
+  command_.enable = enable;
+  if (enable) {
+    armed_position_ = position_;
+    emit(EventKind::Enabled);
+  } else {
+    disabled_at_ = now_;
+    emit(EventKind::Disabled).reason = reason;
+  }
+}
+
+void Interlock::evaluate() {
+  refresh_link_faults();
+  if (rundown_ && running_fell_at_ != kNever && now_ - running_fell_at_ > result_timeout_ns_) {
+    end_rundown();
+    raise(FaultKind::ResultMissing);
+  }
+  apply(first_failing());
+}
+
+void Interlock::refresh_link_faults() {
+  const auto stale = [this](TimeNs last, TimeNs limit) {
+    return last == kNever || now_ - last > limit;
+  };
+  const auto set = [this](FaultKind f, bool active) {
+    if (active) {
+      raise(f);
+    } else {
+      clear(f);
+    }
+  };
+  set(FaultKind::ImuStale, stale(links_.imu, imu_stale_ns_));
+  set(FaultKind::BalancerStale, stale(links_.balancer, balancer_stale_ns_));
+  set(FaultKind::ToolLinkStale, stale(links_.tool, tool_stale_ns_));
+}
+
+void Interlock::raise(FaultKind f) {
+  if (has(f)) {
+    return;
+  }
+  faults_ |= bit(f);
+  emit(EventKind::Fault).fault = f;
+  switch (f) {
+  case FaultKind::ModbusError:
+  case FaultKind::ConfigMismatch:
+    // The tool controller's registers can no longer be trusted to hold the
+    // due bolt's Pset: ask again and wait for a fresh readback.
+    if (cycle_active_) {
+      request_pset();
+    }
+    [[fallthrough]];
+  case FaultKind::ToolLinkStale:
+  case FaultKind::ToolFault:
+    end_rundown();
+    break;
+  default:
+    break; // sensor and tracker faults do not cut a rundown (see interlock.hpp)
+  }
+}
+
+void Interlock::clear(FaultKind f) {
+  if (!has(f)) {
+    return;
+  }
+  faults_ &= ~bit(f);
+  emit(EventKind::FaultCleared).fault = f;
+}
+
+void Interlock::raise_alarm(AlarmKind a) {
+  alarm_ = a; // a newer alarm replaces the shown kind; one acknowledgement clears the latch
+  emit(EventKind::Alarm).alarm = a;
+}
+
+bool Interlock::in_disable_grace() const {
+  return disabled_at_ != kNever && now_ - disabled_at_ <= grace_ns_;
+}
+
+// --- cycle --------------------------------------------------------------------
+
+void Interlock::start_cycle(CycleSource source) {
+  if (cycle_active_ || sequence_.empty()) {
+    return;
+  }
+  cycle_active_ = true;
+  std::fill(done_.begin(), done_.end(), std::uint8_t{0});
+  nok_count_ = 0;
+  position_ = 0;
+  armed_position_ = -1;
+  result_hold_ = false;
+  emit(EventKind::CycleStarted).source = source;
+  request_pset();
+}
+
+void Interlock::end_cycle(CycleSource source) {
+  if (!cycle_active_) {
+    return;
+  }
+  bool complete = true;
+  for (auto d : done_) {
+    complete = complete && d != 0;
+  }
+  emit(complete ? EventKind::CycleCompleted : EventKind::CycleAborted).source = source;
+  cycle_active_ = false;
+  position_ = -1;
+  nok_count_ = 0;
+  rundown_ = false;
+  running_fell_at_ = kNever;
+  // armed_position_ stays: a result still due from a rundown of this cycle is
+  // then recorded (unattributed) without a RunningDisabled alarm.
+  result_hold_ = false;
+  pset_confirmed_ = false;
+  // Keep enable as it is: evaluate() drops it and reports Disabled(NoCycle).
+  const bool enabled = command_.enable;
+  command_ = ToolCommand{};
+  command_.enable = enabled;
+}
+
+void Interlock::advance() {
+  position_ = -1;
+  for (std::size_t i = 0; i < done_.size(); ++i) {
+    if (done_[i] == 0) {
+      position_ = static_cast<int>(i);
+      break;
+    }
+  }
+  nok_count_ = 0;
+  if (position_ < 0) {
+    end_cycle(CycleSource::Sequence);
+    return;
+  }
+  request_pset();
+}
+
+void Interlock::request_pset() {
+  const BoltIndex bolt = due_bolt();
+  const BoltTarget& target = targets_[static_cast<std::size_t>(bolt)];
+  command_.bolt = bolt;
+  command_.sequence_index = position_;
+  command_.pset = target.pset;
+  command_.torque_cnm = target.torque_cnm;
+  pset_confirmed_ = false;
+  emit(EventKind::PsetRequested);
+}
+
+void Interlock::end_rundown() {
+  rundown_ = false;
+  running_fell_at_ = kNever;
+}
+
+std::span<const Event> Interlock::resume_cycle(TimeNs t, std::span<const int> ok_positions) {
+  begin(t);
+  end_cycle(CycleSource::Resume);
+  if (!sequence_.empty()) {
+    cycle_active_ = true;
+    std::fill(done_.begin(), done_.end(), std::uint8_t{0});
+    for (int p : ok_positions) {
+      if (p >= 0 && static_cast<std::size_t>(p) < done_.size()) {
+        done_[static_cast<std::size_t>(p)] = 1;
+      }
+    }
+    armed_position_ = -1;
+    result_hold_ = false;
+    position_ = 0; // for the CycleStarted event; advance() finds the first not OK
+    Event& e = emit(EventKind::CycleStarted);
+    e.source = CycleSource::Resume;
+    advance();
+    e.sequence_index = position_;
+    e.bolt_due = due_bolt();
+  }
+  return finish();
+}
+
+} // namespace fastrack::interlock

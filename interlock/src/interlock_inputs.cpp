@@ -1,0 +1,277 @@
+// The interlock's input handlers: tracker output, link health, the tool
+// controller's feedback and the operator's commands.
+#include <fastrack/interlock/interlock.hpp>
+
+#include <algorithm>
+
+namespace fastrack::interlock {
+
+std::span<const Event> Interlock::update_track(const TrackState& track, TimeNs now,
+                                               const LinkTimes& links) {
+  begin(now);
+  merge_links(links);
+  have_track_ = true;
+  tip_ = track.tip;
+  tool_axis_ = track.tool_axis;
+
+  if (track.valid) {
+    clear(FaultKind::TrackerInvalid);
+  } else {
+    raise(FaultKind::TrackerInvalid);
+  }
+  // NaN sigma compares false: treat it as diverged too.
+  if (track.valid && !(track.tip_sigma <= params_.max_tip_sigma_m)) {
+    raise(FaultKind::TrackerDiverged);
+  } else if (track.valid) {
+    clear(FaultKind::TrackerDiverged);
+  }
+
+  // Summarise the hypotheses: do all live ones agree on the tip's bolt?
+  single_hypothesis_ = track.hypotheses.empty();
+  hypotheses_agree_ = true;
+  hypotheses_bolt_ = kNoBolt;
+  bool first = true;
+  for (const auto& h : track.hypotheses) {
+    if (!(h.weight > params_.live_hypothesis_weight)) {
+      continue;
+    }
+    if (first) {
+      hypotheses_bolt_ = h.tip_bolt;
+      first = false;
+    } else if (h.tip_bolt != hypotheses_bolt_) {
+      hypotheses_agree_ = false;
+    }
+  }
+  if (!single_hypothesis_ && first) {
+    hypotheses_agree_ = false; // hypotheses but none alive: nothing to trust
+  }
+
+  if (track.valid) {
+    update_visit();
+  } else {
+    visit_ = kNoBolt;
+  }
+
+  // Confidence of the bolt that matters: the due one in a cycle, else the visited one.
+  const BoltIndex of = cycle_active_ ? due_bolt() : visit_;
+  if (single_hypothesis_) {
+    confidence_ = 1.0;
+  } else {
+    double at = 0.0;
+    double total = 0.0;
+    for (const auto& h : track.hypotheses) {
+      total += h.weight;
+      at += h.tip_bolt == of ? h.weight : 0.0;
+    }
+    confidence_ = total > 0.0 ? at / total : 0.0;
+  }
+
+  // IMU fastening while the tool is disabled and not running: bypass. Only
+  // the rising edge counts, and not right after enable dropped (the detector
+  // lags the end of an enabled rundown).
+  if (track.fastening && !fastening_ && !command_.enable && !rundown_ && !in_disable_grace()) {
+    raise_alarm(AlarmKind::Bypass);
+  }
+  fastening_ = track.fastening;
+  if (!fastening_) {
+    result_hold_ = false; // the motion of the last rundown is over
+  }
+
+  // Holder: taking the tool out starts a cycle, putting it back ends it.
+  if (in_holder_known_ && track.in_holder != in_holder_) {
+    if (track.in_holder) {
+      end_cycle(CycleSource::Holder);
+    } else {
+      start_cycle(CycleSource::Holder);
+    }
+  }
+  in_holder_known_ = true;
+  in_holder_ = track.in_holder;
+  return finish();
+}
+
+void Interlock::update_visit() {
+  if (visit_ != kNoBolt &&
+      tip_inside(targets_[static_cast<std::size_t>(visit_)], tip_, params_.visit_exit_margin_m)) {
+    return; // still at the same bolt
+  }
+  visit_ = kNoBolt;
+  double best = 0.0;
+  for (std::size_t i = 0; i < targets_.size(); ++i) {
+    if (!tip_inside(targets_[i], tip_)) {
+      continue;
+    }
+    const double d = (tip_ - targets_[i].position).norm();
+    if (visit_ == kNoBolt || d < best) {
+      visit_ = static_cast<BoltIndex>(i);
+      best = d;
+    }
+  }
+  // A new visit at a bolt that is not the due one: block it, once per visit.
+  if (visit_ != kNoBolt && cycle_active_ && visit_ != due_bolt()) {
+    emit(EventKind::Blocked);
+  }
+}
+
+void Interlock::merge_links(const LinkTimes& links) {
+  // Tool inputs also move links_.tool, so keep the newest of both.
+  links_.imu = std::max(links_.imu, links.imu);
+  links_.balancer = std::max(links_.balancer, links.balancer);
+  links_.tool = std::max(links_.tool, links.tool);
+}
+
+std::span<const Event> Interlock::update_links(TimeNs now, const LinkTimes& links) {
+  begin(now);
+  merge_links(links);
+  return finish();
+}
+
+std::span<const Event> Interlock::update_tool_status(const ToolStatus& status) {
+  begin(status.t);
+  links_.tool = std::max(links_.tool, status.t);
+  tool_ready_ = status.ready;
+
+  if (status.fault) {
+    raise(FaultKind::ToolFault);
+  }
+  tool_fault_bit_ = status.fault;
+
+  if (status.pset_active >= 0 && pset_confirmed_ && status.pset_active != command_.pset) {
+    raise(FaultKind::ConfigMismatch); // the Pset changed under us
+  }
+
+  if (status.running && !tool_running_) {
+    if (command_.enable && cycle_active_) {
+      rundown_ = true;
+      running_fell_at_ = kNever;
+      emit(EventKind::RundownStarted);
+    } else if (!(armed_position_ >= 0 && in_disable_grace())) {
+      // Not the late echo of a rundown we enabled a moment ago.
+      raise_alarm(AlarmKind::RunningDisabled);
+    }
+  } else if (!status.running && tool_running_ && rundown_) {
+    running_fell_at_ = status.t; // the result should follow soon
+  }
+  tool_running_ = status.running;
+  return finish();
+}
+
+std::span<const Event> Interlock::update_pset_readback(const PsetReadback& readback) {
+  begin(readback.t);
+  links_.tool = std::max(links_.tool, readback.t);
+  const bool for_request = cycle_active_ && readback.sequence_index == command_.sequence_index &&
+                           readback.pset == command_.pset &&
+                           readback.torque_cnm == command_.torque_cnm;
+  if (for_request && !pset_confirmed_) {
+    if (readback.pset_active == command_.pset &&
+        readback.torque_readback_cnm == command_.torque_cnm) {
+      pset_confirmed_ = true;
+      emit(EventKind::PsetConfirmed);
+    } else {
+      raise(FaultKind::ConfigMismatch);
+    }
+  }
+  // A readback of an older request is stale: the driver will send the new one.
+  return finish();
+}
+
+std::span<const Event> Interlock::update_tool_result(const ToolResult& result) {
+  begin(result.t);
+  links_.tool = std::max(links_.tool, result.t);
+  if (have_result_seq_ && result.result_seq == last_result_seq_) {
+    return finish(); // the same rundown reported twice
+  }
+  have_result_seq_ = true;
+  last_result_seq_ = result.result_seq;
+
+  // The tool controller runs only while enabled, so a result since the last
+  // enable belongs to the position that was enabled.
+  const int position = armed_position_;
+  end_rundown();
+  armed_position_ = -1;
+
+  Event& e = emit(EventKind::FasteningResult);
+  ResultRecord& r = e.result;
+  r.tool_ok = result.ok;
+  r.pset = result.pset;
+  r.final_torque_cnm = result.final_torque_cnm;
+  r.final_angle_ddeg = result.final_angle_ddeg;
+  r.torque_status = result.torque_status;
+  r.angle_status = result.angle_status;
+  r.result_seq = result.result_seq;
+
+  if (!cycle_active_ || position < 0 || position != position_) {
+    r.attributed = false;
+    e.sequence_index = -1;
+    if (position < 0) {
+      raise_alarm(AlarmKind::RunningDisabled); // never enabled since the last result
+    }
+    return finish(); // else: the rundown of a cycle that was stopped meanwhile
+  }
+  const BoltTarget& target = targets_[static_cast<std::size_t>(due_bolt())];
+  const bool pset_ok = result.pset == target.pset;
+  r.attributed = true;
+  r.requested_pset = target.pset;
+  r.torque_target_cnm = target.torque_cnm;
+  r.attempt = nok_count_ + 1;
+  r.ok = result.ok && pset_ok;
+  e.bolt_at = due_bolt(); // the rundown started inside its tolerance
+  if (!pset_ok) {
+    raise(FaultKind::ConfigMismatch);
+  }
+  // Enable drops with every result (wire.md §3) and returns only with a
+  // tracker sample after it that shows no fastening motion.
+  result_hold_ = true;
+  if (r.ok) {
+    done_[static_cast<std::size_t>(position_)] = 1;
+    advance();
+  } else {
+    ++nok_count_;
+    if (nok_count_ > params_.config.nok_retries) {
+      raise_alarm(AlarmKind::NokLimit);
+    }
+  }
+  return finish();
+}
+
+std::span<const Event> Interlock::update_tool_error(TimeNs t, int /*code*/) {
+  begin(t);
+  modbus_error_at_ = now_;
+  raise(FaultKind::ModbusError);
+  return finish();
+}
+
+std::span<const Event> Interlock::update_command(OperatorCommand command, TimeNs t) {
+  begin(t);
+  switch (command) {
+  case OperatorCommand::CycleStart:
+    start_cycle(CycleSource::Command);
+    break;
+  case OperatorCommand::CycleStop:
+    end_cycle(CycleSource::Command);
+    break;
+  case OperatorCommand::AlarmAcknowledge:
+    if (alarm_ != AlarmKind::None) {
+      Event& e = emit(EventKind::AlarmAcknowledged);
+      e.alarm = alarm_;
+      if (alarm_ == AlarmKind::NokLimit) {
+        nok_count_ = 0; // the same bolt gets its retries again
+      }
+      alarm_ = AlarmKind::None;
+    }
+    break;
+  case OperatorCommand::FaultReset:
+    if (has(FaultKind::ModbusError) && links_.tool != kNever && links_.tool > modbus_error_at_) {
+      clear(FaultKind::ModbusError);
+    }
+    if (has(FaultKind::ToolFault) && !tool_fault_bit_) {
+      clear(FaultKind::ToolFault);
+    }
+    clear(FaultKind::ConfigMismatch);
+    clear(FaultKind::ResultMissing);
+    break;
+  }
+  return finish();
+}
+
+} // namespace fastrack::interlock

@@ -1,0 +1,43 @@
+#include <fastrack/interlock/tolerance.hpp>
+
+#include <cmath>
+#include <numbers>
+
+namespace fastrack::interlock {
+
+BoltTarget make_target(const config::Bolt& bolt) {
+  BoltTarget t;
+  t.position = Eigen::Vector3d(bolt.position[0], bolt.position[1], bolt.position[2]);
+  const Eigen::Vector3d axis(bolt.axis[0], bolt.axis[1], bolt.axis[2]);
+  // The loader checks the axis is a unit vector; normalising again keeps the
+  // projections below exact for a slightly off file value.
+  t.axis = axis.norm() > 0.0 ? Eigen::Vector3d(axis.normalized()) : Eigen::Vector3d(0, 0, 1);
+  t.shape = bolt.tolerance.shape;
+  t.radius = bolt.tolerance.radius;
+  t.half_length = bolt.tolerance.half_length;
+  t.cos_angle = std::cos(bolt.tolerance.angle_deg * std::numbers::pi / 180.0);
+  t.pset = bolt.pset;
+  t.torque_cnm = static_cast<std::int32_t>(std::lround(bolt.torque_nm * 100.0));
+  return t;
+}
+
+bool tip_inside(const BoltTarget& bolt, const Eigen::Vector3d& tip, double margin) {
+  const Eigen::Vector3d d = tip - bolt.position;
+  if (bolt.shape == config::ToleranceShape::Sphere) {
+    return d.norm() <= bolt.radius + margin; // ‖tip − B‖ ≤ r
+  }
+  const double axial = d.dot(bolt.axis);
+  const double radial = (d - axial * bolt.axis).norm();
+  return radial <= bolt.radius + margin && std::abs(axial) <= bolt.half_length + margin;
+}
+
+bool axis_within(const BoltTarget& bolt, const Eigen::Vector3d& tool_axis) {
+  const double n = tool_axis.norm();
+  if (!(n > 0.0)) {
+    return false; // no axis (or NaN): not at any bolt
+  }
+  // angle ≤ limit  ⇔  cos(angle) ≥ cos(limit), for angles in [0, π]
+  return tool_axis.dot(bolt.axis) / n >= bolt.cos_angle;
+}
+
+} // namespace fastrack::interlock

@@ -1,0 +1,5 @@
+fastrack_test(interlock_test
+  SOURCES interlock_enable_test.cpp interlock_sequence_test.cpp interlock_fault_test.cpp
+          tolerance_test.cpp describe_test.cpp
+  LIBS fastrack_interlock)
+fastrack_test(interlock_alloc_test SOURCES interlock_alloc_test.cpp LIBS fastrack_interlock)

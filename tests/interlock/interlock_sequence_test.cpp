@@ -1,0 +1,311 @@
+// The sequence: Blocked at other bolts, rundowns not cut, OK advances, NOK
+// retries then an alarm, cycle start and end, resume.
+#include "interlock_fixture.hpp"
+
+namespace fastrack::interlock::testing {
+namespace {
+
+TEST_F(InterlockTest, OutOfSequenceBoltIsBlockedOncePerVisit) {
+  track(away());
+  command(OperatorCommand::CycleStart);
+  readback();
+  track(at(idx("B3"))); // not yet due
+  ASSERT_EQ(count(EventKind::Blocked), 1);
+  const Event* b = find(EventKind::Blocked);
+  EXPECT_EQ(b->bolt_at, idx("B3"));
+  EXPECT_EQ(b->bolt_due, idx("B1"));
+  EXPECT_EQ(b->sequence_index, 0);
+  EXPECT_FALSE(il.command().enable);
+  EXPECT_EQ(il.status().bolt_at, idx("B3"));
+  // Staying (and wobbling a little, inside the exit margin) is the same visit.
+  track(at_point(bolt_pos(idx("B3")) + Eigen::Vector3d(0.013, 0, 0)));
+  track(at(idx("B3")));
+  EXPECT_EQ(count(EventKind::Blocked), 0);
+  // A bolt not in the sequence at all is blocked too.
+  track(at(idx("B5")));
+  ASSERT_EQ(count(EventKind::Blocked), 1);
+  EXPECT_EQ(find(EventKind::Blocked)->bolt_at, idx("B5"));
+  // Leave and come back: a new visit.
+  track(away());
+  track(at(idx("B3")));
+  EXPECT_EQ(count(EventKind::Blocked), 1);
+  EXPECT_FALSE(il.command().enable);
+}
+
+TEST_F(InterlockTest, DoneBoltIsBlockedWhenVisitedAgain) {
+  arm();
+  rundown(true);
+  track(at(idx("B1"))); // still there after the OK: same visit, no Blocked
+  EXPECT_EQ(count(EventKind::Blocked), 0);
+  track(away());
+  track(at(idx("B1")));
+  ASSERT_EQ(count(EventKind::Blocked), 1);
+  EXPECT_EQ(find(EventKind::Blocked)->bolt_at, idx("B1"));
+  EXPECT_EQ(find(EventKind::Blocked)->bolt_due, idx("B2"));
+  EXPECT_FALSE(il.command().enable);
+}
+
+TEST_F(InterlockTest, RundownIsNotCutWhenTheTipLeaves) {
+  arm();
+  tool_running = true;
+  status();
+  EXPECT_NE(find(EventKind::RundownStarted), nullptr);
+  EXPECT_TRUE(il.status().rundown);
+  track(away()); // the reaction torque swings the tool: the estimate leaves the shape
+  EXPECT_TRUE(il.command().enable);
+  TrackState s = at(idx("B1"));
+  s.tool_axis = tilted(30.0);
+  s.hypotheses = {{idx("B1"), 0.5, {}}, {idx("B2"), 0.5, {}}};
+  track(s);
+  EXPECT_TRUE(il.command().enable);
+  tool_running = false;
+  status();
+  EXPECT_TRUE(il.command().enable); // RUNNING off: waiting for the result
+  result(true);
+  EXPECT_FALSE(il.command().enable);
+  EXPECT_FALSE(il.status().rundown);
+}
+
+TEST_F(InterlockTest, SensorFaultDuringARundownDoesNotCutIt) {
+  arm();
+  tool_running = true;
+  status();
+  imu_fresh = false;
+  for (int i = 0; i < 8; ++i) {
+    track(at(idx("B1")));
+  }
+  EXPECT_TRUE(has_fault(FaultKind::ImuStale));
+  EXPECT_TRUE(il.command().enable);
+  TrackState s = at(idx("B1"));
+  s.valid = false;
+  track(s);
+  EXPECT_TRUE(has_fault(FaultKind::TrackerInvalid));
+  EXPECT_TRUE(il.command().enable);
+  tool_running = false;
+  status();
+  result(true);
+  // The result counts, then the fault keeps the tool off.
+  ASSERT_NE(find(EventKind::FasteningResult), nullptr);
+  EXPECT_TRUE(find(EventKind::FasteningResult)->result.ok);
+  EXPECT_EQ(il.status().sequence_index, 1);
+  EXPECT_FALSE(il.command().enable);
+  EXPECT_EQ(il.status().reason, DisableReason::Fault);
+}
+
+TEST_F(InterlockTest, ModbusErrorDuringARundownEndsIt) {
+  arm();
+  tool_running = true;
+  status();
+  now += kStep;
+  keep(il.update_tool_error(now, 110));
+  EXPECT_FALSE(il.command().enable);
+  EXPECT_FALSE(il.status().rundown);
+  ASSERT_NE(find(EventKind::Fault), nullptr);
+  EXPECT_EQ(find(EventKind::Fault)->fault, FaultKind::ModbusError);
+}
+
+TEST_F(InterlockTest, OkAdvancesTheSequenceAndRequestsTheNextPset) {
+  arm();
+  rundown(true);
+  const Event* r = find(EventKind::FasteningResult);
+  ASSERT_NE(r, nullptr);
+  EXPECT_TRUE(r->result.ok);
+  EXPECT_TRUE(r->result.attributed);
+  EXPECT_EQ(r->bolt_at, idx("B1"));
+  EXPECT_EQ(r->sequence_index, 0);
+  EXPECT_EQ(r->result.attempt, 1);
+  EXPECT_EQ(r->result.requested_pset, 10);
+  EXPECT_EQ(r->result.torque_target_cnm, 2026);
+  EXPECT_EQ(r->result.final_angle_ddeg, 1234);
+  EXPECT_NE(find(EventKind::PsetRequested), nullptr);
+  EXPECT_FALSE(il.command().enable);
+  EXPECT_EQ(il.command().bolt, idx("B2"));
+  EXPECT_EQ(il.command().sequence_index, 1);
+  EXPECT_EQ(il.command().pset, 11);
+  EXPECT_EQ(il.command().torque_cnm, 2126);
+  EXPECT_EQ(il.done()[0], 1);
+  // B2 is enabled only after its own readback.
+  track(at(idx("B2")));
+  EXPECT_EQ(il.status().reason, DisableReason::PsetPending);
+  readback();
+  EXPECT_TRUE(il.command().enable);
+}
+
+TEST_F(InterlockTest, DuplicateResultIsCountedOnce) {
+  arm();
+  rundown(true);
+  now += kStep;
+  ToolResult again;
+  again.t = now;
+  again.result_seq = result_seq; // same RESULT_SEQ
+  again.ok = true;
+  again.pset = 11;
+  keep(il.update_tool_result(again));
+  EXPECT_EQ(count(EventKind::FasteningResult), 0);
+  EXPECT_EQ(il.status().sequence_index, 1);
+  EXPECT_EQ(il.status().alarm, AlarmKind::None);
+}
+
+TEST_F(InterlockTest, ResultWithoutSeenRunningCountsForTheEnabledBolt) {
+  arm(); // a short rundown can finish between two status polls
+  result(true);
+  ASSERT_NE(find(EventKind::FasteningResult), nullptr);
+  EXPECT_TRUE(find(EventKind::FasteningResult)->result.attributed);
+  EXPECT_EQ(il.status().sequence_index, 1);
+}
+
+TEST_F(InterlockTest, NokRetriesThenAlarmUntilAcknowledged) {
+  arm();
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    SCOPED_TRACE(attempt);
+    rundown(false);
+    const Event* r = find(EventKind::FasteningResult);
+    ASSERT_NE(r, nullptr);
+    EXPECT_FALSE(r->result.ok);
+    EXPECT_EQ(r->result.attempt, attempt);
+    EXPECT_FALSE(il.command().enable);
+    EXPECT_EQ(il.status().sequence_index, 0); // same bolt again
+    EXPECT_EQ(il.status().reason, attempt < 3 ? DisableReason::ResultHold : DisableReason::Alarm);
+    track(at(idx("B1")));
+    if (attempt < 3) {
+      EXPECT_TRUE(il.command().enable);
+      EXPECT_EQ(il.status().retries_left, 2 - attempt);
+    }
+  }
+  EXPECT_EQ(il.status().alarm, AlarmKind::NokLimit);
+  EXPECT_FALSE(il.command().enable);
+  track(at(idx("B1")));
+  EXPECT_FALSE(il.command().enable);
+  command(OperatorCommand::AlarmAcknowledge);
+  ASSERT_NE(find(EventKind::AlarmAcknowledged), nullptr);
+  EXPECT_EQ(find(EventKind::AlarmAcknowledged)->alarm, AlarmKind::NokLimit);
+  EXPECT_EQ(il.status().alarm, AlarmKind::None);
+  track(at(idx("B1")));
+  EXPECT_TRUE(il.command().enable);
+  EXPECT_EQ(il.status().retries_left, 2);
+  rundown(true);
+  EXPECT_EQ(il.status().sequence_index, 1);
+}
+
+TEST_F(InterlockTest, EnableDropsAfterEveryResultUntilTheMotionEnds) {
+  arm();
+  TrackState s = at(idx("B1"));
+  s.fastening = true;
+  track(s); // the IMU sees the rundown
+  rundown(false);
+  track(s); // still fastening motion: held
+  EXPECT_FALSE(il.command().enable);
+  EXPECT_EQ(il.status().reason, DisableReason::ResultHold);
+  EXPECT_EQ(il.status().alarm, AlarmKind::None);
+  track(at(idx("B1")));
+  EXPECT_TRUE(il.command().enable);
+}
+
+TEST_F(InterlockTest, CompletesWhenEveryBoltIsOk) {
+  arm();
+  for (int i = 0; i < 3; ++i) {
+    SCOPED_TRACE(i);
+    if (i > 0) {
+      readback();
+      track(at(il.status().due_bolt));
+      ASSERT_TRUE(il.command().enable);
+    }
+    rundown(true);
+  }
+  const Event* c = find(EventKind::CycleCompleted);
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->source, CycleSource::Sequence);
+  EXPECT_FALSE(il.status().cycle_active);
+  EXPECT_FALSE(il.command().enable);
+  EXPECT_EQ(il.command().bolt, kNoBolt);
+  EXPECT_EQ(il.status().bolts_done, 3);
+}
+
+TEST_F(InterlockTest, HolderStartsAndEndsTheCycle) {
+  TrackState s = away();
+  s.in_holder = true;
+  track(s);
+  track(s);
+  EXPECT_FALSE(il.status().cycle_active);
+  track(away()); // taken from the holder
+  ASSERT_NE(find(EventKind::CycleStarted), nullptr);
+  EXPECT_EQ(find(EventKind::CycleStarted)->source, CycleSource::Holder);
+  EXPECT_TRUE(il.status().cycle_active);
+  readback();
+  track(at(idx("B1")));
+  EXPECT_TRUE(il.command().enable);
+  rundown(true);
+  track(s); // back in the holder with B2, B3 missing
+  const Event* a = find(EventKind::CycleAborted);
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->source, CycleSource::Holder);
+  EXPECT_FALSE(il.status().cycle_active);
+  track(away()); // next workpiece: a fresh cycle from B1
+  EXPECT_NE(find(EventKind::CycleStarted), nullptr);
+  EXPECT_EQ(il.status().sequence_index, 0);
+  EXPECT_EQ(il.status().bolts_done, 0);
+}
+
+TEST_F(InterlockTest, CommandStartsAndStopsTheCycle) {
+  track(away());
+  command(OperatorCommand::CycleStart);
+  ASSERT_NE(find(EventKind::CycleStarted), nullptr);
+  EXPECT_EQ(find(EventKind::CycleStarted)->source, CycleSource::Command);
+  command(OperatorCommand::CycleStart); // already active: nothing
+  EXPECT_EQ(count(EventKind::CycleStarted), 0);
+  readback();
+  track(at(idx("B1")));
+  EXPECT_TRUE(il.command().enable);
+  command(OperatorCommand::CycleStop);
+  ASSERT_NE(find(EventKind::CycleAborted), nullptr);
+  EXPECT_EQ(find(EventKind::CycleAborted)->source, CycleSource::Command);
+  ASSERT_NE(find(EventKind::Disabled), nullptr);
+  EXPECT_EQ(find(EventKind::Disabled)->reason, DisableReason::NoCycle);
+  EXPECT_FALSE(il.command().enable);
+  EXPECT_EQ(il.command().pset, 0);
+}
+
+TEST_F(InterlockTest, ResumesAtTheFirstBoltNotOk) {
+  track(away());
+  const int ok[] = {0, 1};
+  now += kStep;
+  keep(il.resume_cycle(now, ok));
+  const Event* c = find(EventKind::CycleStarted);
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->source, CycleSource::Resume);
+  EXPECT_EQ(c->sequence_index, 2);
+  EXPECT_EQ(c->bolt_due, idx("B3"));
+  EXPECT_EQ(il.command().bolt, idx("B3"));
+  EXPECT_EQ(il.command().pset, 12);
+  EXPECT_EQ(il.status().bolts_done, 2);
+  track(at(idx("B1"))); // done before the restart: blocked
+  EXPECT_EQ(count(EventKind::Blocked), 1);
+  readback();
+  track(at(idx("B3")));
+  EXPECT_TRUE(il.command().enable);
+  rundown(true);
+  EXPECT_NE(find(EventKind::CycleCompleted), nullptr);
+}
+
+TEST_F(InterlockTest, ResumeWithAGapResumesAtTheGap) {
+  track(away());
+  const int ok[] = {1, 7, -1}; // 7 and -1 are outside the sequence: ignored
+  now += kStep;
+  keep(il.resume_cycle(now, ok));
+  EXPECT_EQ(il.status().sequence_index, 0);
+  readback();
+  track(at(idx("B1")));
+  rundown(true);
+  EXPECT_EQ(il.status().sequence_index, 2); // B2 was already OK
+}
+
+TEST_F(InterlockTest, ResumeWithEverythingOkCompletes) {
+  const int ok[] = {0, 1, 2};
+  now += kStep;
+  keep(il.resume_cycle(now, ok));
+  EXPECT_NE(find(EventKind::CycleCompleted), nullptr);
+  EXPECT_FALSE(il.status().cycle_active);
+}
+
+} // namespace
+} // namespace fastrack::interlock::testing
