@@ -13,7 +13,7 @@ std::string place(const std::string& file, int line, const std::string& key) {
   }
   return out;
 }
-}  // namespace
+} // namespace
 
 ConfigError::ConfigError(std::string file, int line, std::string key, const std::string& message)
     : std::runtime_error(place(file, line, key) + ": " + message)
@@ -21,4 +21,4 @@ ConfigError::ConfigError(std::string file, int line, std::string key, const std:
     , line_(line)
     , key_(std::move(key)) {}
 
-}  // namespace fastrack::config
+} // namespace fastrack::config

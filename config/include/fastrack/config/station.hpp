@@ -3,16 +3,18 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace fastrack::config {
 
 using Vec3 = std::array<double, 3>;
-using Quat = std::array<double, 4>;  ///< scalar first: w, x, y, z
+using Quat = std::array<double, 4>; ///< scalar first: w, x, y, z
 
 /// Any error in a station (or scenario) file. what() reads
 /// "FILE:LINE: KEY: message", so a person can go straight to the place.
@@ -32,39 +34,47 @@ private:
 struct ImuConfig {
   std::string port = "/dev/ttyUSB0";
   int baud = 115200;
-  std::string packet = "CB";            ///< "CB" (with magnetometer) or "C2"
+  std::string packet = "CB"; ///< "CB" (with magnetometer) or "C2"
   double rate_hz = 100.0;
-  Quat mounting{1.0, 0.0, 0.0, 0.0};    ///< IMU frame -> tool frame
-  Vec3 lever_arm{0.0, 0.0, 0.0};        ///< m, IMU position in the tool frame from the tracked point
+  Quat mounting{1.0, 0.0, 0.0, 0.0}; ///< IMU frame -> tool frame
+  Vec3 lever_arm{0.0, 0.0, 0.0};     ///< m, IMU position in the tool frame from the tracked point
+
+  bool operator==(const ImuConfig&) const = default;
 };
 
 /// [calibration]: per-axis accelerometer model S = G·A + B (Ch. 3) plus an
 /// optional misalignment (9-parameter model), and the gyro bias/gain.
 struct CalibrationConfig {
   Vec3 accel_gain{1.0, 1.0, 1.0};
-  Vec3 accel_bias{0.0, 0.0, 0.0};       ///< m/s²
-  std::array<double, 9> accel_misalignment{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< row-major
+  Vec3 accel_bias{0.0, 0.0, 0.0};                                      ///< m/s²
+  std::array<double, 9> accel_misalignment{1, 0, 0, 0, 1, 0, 0, 0, 1}; ///< row-major
   Vec3 gyro_gain{1.0, 1.0, 1.0};
-  Vec3 gyro_bias{0.0, 0.0, 0.0};        ///< rad/s
+  Vec3 gyro_bias{0.0, 0.0, 0.0}; ///< rad/s
+
+  bool operator==(const CalibrationConfig&) const = default;
 };
 
 struct BalancerConfig {
-  std::string can = "socketcan:can0";   ///< "socketcan:IFACE" or "unix:PATH"
+  std::string can = "socketcan:can0"; ///< "socketcan:IFACE" or "unix:PATH"
   int node_length = 0x11;
   int node_alpha = 0x12;
   int node_beta = 0x13;
-  Vec3 pivot{0.0, 0.0, 2.0};            ///< m, fixed frame
-  double length_offset = 0.0;           ///< m
+  Vec3 pivot{0.0, 0.0, 2.0};  ///< m, fixed frame
+  double length_offset = 0.0; ///< m
   int counts_per_rev = 65536;
   double sync_period_ms = 10.0;
-  double max_error = 0.007;             ///< m, worst-case position error
-  bool sync_producer = true;            ///< stationd sends SYNC (off for replay)
+  double max_error = 0.007;  ///< m, worst-case position error
+  bool sync_producer = true; ///< stationd sends SYNC (off for replay)
   double heartbeat_timeout_ms = 300.0;
+
+  bool operator==(const BalancerConfig&) const = default;
 };
 
 struct HolderConfig {
   Vec3 tip{0.0, 0.0, 0.0};
-  Quat quaternion{1.0, 0.0, 0.0, 0.0};  ///< tool -> fixed when seated
+  Quat quaternion{1.0, 0.0, 0.0, 0.0}; ///< tool -> fixed when seated
+
+  bool operator==(const HolderConfig&) const = default;
 };
 
 /// Modbus register addresses of the generic profile (wire.md §3); each may be overridden.
@@ -73,52 +83,64 @@ struct ModbusMap {
   int coil_tool_enable = 0;
   int coil_result_ack = 1;
   int coil_fault_reset = 2;
-  int discrete_base = 0;                ///< READY .. ENABLED_ECHO at base + 0..5
+  int discrete_base = 0; ///< READY .. ENABLED_ECHO at base + 0..5
   int hr_pset_select = 0;
-  int hr_torque_target = 1;             ///< two registers, high word first
+  int hr_torque_target = 1; ///< two registers, high word first
   int hr_bolt_index = 3;
   int hr_watchdog = 4;
   int ir_status_word = 0;
   int ir_pset_active = 1;
-  int ir_result_seq = 2;                ///< two registers
+  int ir_result_seq = 2; ///< two registers
   int ir_result = 4;
   int ir_torque_status = 5;
   int ir_angle_status = 6;
-  int ir_final_torque = 7;              ///< two registers
-  int ir_final_angle = 9;               ///< two registers
+  int ir_final_torque = 7; ///< two registers
+  int ir_final_angle = 9;  ///< two registers
   int ir_result_pset = 11;
   int ir_error_code = 12;
+
+  bool operator==(const ModbusMap&) const = default;
 };
 
 struct ToolConfig {
-  Vec3 tip_offset{0.165, 0.0, 0.0};     ///< m, tool frame, tracked point -> tip (L)
+  Vec3 tip_offset{0.165, 0.0, 0.0}; ///< m, tool frame, tracked point -> tip (L)
   std::string controller = "tcp://127.0.0.1:1502";
   std::optional<HolderConfig> holder;
   ModbusMap modbus;
+
+  bool operator==(const ToolConfig&) const = default;
 };
 
 enum class ToleranceShape { Sphere, Cylinder };
 
 struct Tolerance {
   ToleranceShape shape = ToleranceShape::Sphere;
-  double radius = 0.012;                ///< m
-  double half_length = 0.0;             ///< m, cylinder only: along the bolt axis
-  double angle_deg = 10.0;              ///< tool axis vs bolt axis
+  double radius = 0.012;    ///< m
+  double half_length = 0.0; ///< m, cylinder only: along the bolt axis
+  double angle_deg = 10.0;  ///< tool axis vs bolt axis
+
+  bool operator==(const Tolerance&) const = default;
 };
 
 struct Bolt {
   std::string id;
-  Vec3 position{0.0, 0.0, 0.0};         ///< m, fixed frame
-  Vec3 axis{0.0, 0.0, 1.0};             ///< unit, fixed frame: the tool z-axis at this bolt
+  Vec3 position{0.0, 0.0, 0.0}; ///< m, fixed frame
+  Vec3 axis{0.0, 0.0, 1.0};     ///< unit, fixed frame: the tool z-axis at this bolt
   double torque_nm = 0.0;
   int pset = 0;
   Tolerance tolerance;
+
+  bool operator==(const Bolt&) const = default;
 };
 
 /// [tracker]: which tracker stationd runs and its main settings.
 struct TrackerConfig {
-  std::string name = "kfpf";
-  int particles = 20;
+  std::string name = "kfpf";     ///< one of fusion::tracker_names(): imu-mag, kf-fuzzy, kfpf, ekf
+  int particles = 20;            ///< KF-PF only
+  bool use_magnetometer = false; ///< needs packet "CB"
+  std::uint64_t seed = 1;        ///< the trackers are deterministic per seed
+
+  bool operator==(const TrackerConfig&) const = default;
 };
 
 /// [interlock]: timing and retry policy (architecture.md, "The interlock policy").
@@ -126,15 +148,17 @@ struct InterlockConfig {
   double imu_stale_ms = 50.0;
   double balancer_stale_ms = 100.0;
   double tool_stale_ms = 500.0;
-  int nok_retries = 2;                  ///< NOK retries before an alarm
-  bool resume_open_cycle = true;        ///< after a restart: resume (true) or restart the cycle
+  int nok_retries = 2;           ///< NOK retries before an alarm
+  bool resume_open_cycle = true; ///< after a restart: resume (true) or restart the cycle
   double watchdog_period_ms = 100.0;
+
+  bool operator==(const InterlockConfig&) const = default;
 };
 
 struct Station {
-  std::filesystem::path source;         ///< the file it was loaded from
+  std::filesystem::path source; ///< the file it was loaded from
   std::string name;
-  double gravity = 9.8036;              ///< m/s², local gravity
+  double gravity = 9.8036; ///< m/s², local gravity
   ImuConfig imu;
   CalibrationConfig calibration;
   BalancerConfig balancer;
@@ -142,12 +166,15 @@ struct Station {
   TrackerConfig tracker;
   InterlockConfig interlock;
   std::vector<Bolt> bolts;
-  std::vector<std::string> sequence;    ///< bolt ids in fastening order
+  std::vector<std::string> sequence; ///< bolt ids in fastening order
 
   /// Index into bolts of the bolt with this id, or -1.
   int bolt_index(const std::string& id) const;
   /// The sequence as indices into bolts.
   std::vector<int> sequence_indices() const;
+
+  /// Compares every field, `source` included.
+  bool operator==(const Station&) const = default;
 };
 
 /// Loads and validates a station file; throws ConfigError naming file, line and key.
@@ -155,4 +182,19 @@ Station load_station(const std::filesystem::path& file);
 /// The same from text already in memory; `name` is used in error messages.
 Station parse_station(std::string_view text, const std::string& name);
 
-}  // namespace fastrack::config
+/// The station as a complete TOML station file (every section, every key);
+/// parse_station() of the result gives the same Station (but for `source`).
+/// Comments of the file it was loaded from are not kept.
+std::string format_station(const Station& station);
+
+/// `text` (a valid station file named `name`) with only its [calibration]
+/// table replaced by `calibration` (appended when there is none); every other
+/// line, comments included, stays as it was. Throws ConfigError.
+std::string update_calibration_text(std::string_view text, const std::string& name,
+                                    const CalibrationConfig& calibration);
+/// update_calibration_text() applied to a file in place (written to a
+/// temporary file next to it, then renamed). Throws ConfigError.
+void update_calibration_section(const std::filesystem::path& file,
+                                const CalibrationConfig& calibration);
+
+} // namespace fastrack::config

@@ -1,0 +1,15 @@
+// The bridge from the station file to the estimators: fusion reads no files,
+// so stationd and the tools build its StationModel from a loaded Station.
+#pragma once
+
+#include <fastrack/config/station.hpp>
+#include <fastrack/fusion/station_model.hpp>
+
+namespace fastrack::config {
+
+/// Geometry, IMU mounting, balancer accuracy, holder, bolts and sequence of
+/// `station` in fusion's types. Quaternions and axes are normalised (the
+/// loader has checked them to 1e-6); a cylinder tolerance gives its radius.
+fusion::StationModel to_station_model(const Station& station);
+
+} // namespace fastrack::config

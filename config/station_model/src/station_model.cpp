@@ -1,0 +1,44 @@
+#include <fastrack/config/station_model.hpp>
+
+namespace fastrack::config {
+
+namespace {
+
+Eigen::Vector3d vector(const Vec3& v) {
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+Eigen::Quaterniond quaternion(const Quat& q) {
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized(); // scalar first
+}
+
+} // namespace
+
+fusion::StationModel to_station_model(const Station& station) {
+  fusion::StationModel model;
+  model.gravity = station.gravity;
+  model.tip_offset = vector(station.tool.tip_offset);
+  model.imu_to_tool = quaternion(station.imu.mounting);
+  model.lever_arm = vector(station.imu.lever_arm);
+  model.imu_rate_hz = station.imu.rate_hz;
+  model.position_max_error = station.balancer.max_error;
+  model.position_period_s = station.balancer.sync_period_ms / 1000.0;
+  if (station.tool.holder) {
+    model.holder = fusion::HolderModel{vector(station.tool.holder->tip),
+                                       quaternion(station.tool.holder->quaternion)};
+  }
+  model.bolts.reserve(station.bolts.size());
+  for (const Bolt& bolt : station.bolts) {
+    fusion::BoltModel out;
+    out.id = bolt.id;
+    out.position = vector(bolt.position);
+    out.axis = vector(bolt.axis).normalized();
+    out.radius = bolt.tolerance.radius;
+    out.angle_deg = bolt.tolerance.angle_deg;
+    model.bolts.push_back(std::move(out));
+  }
+  model.sequence = station.sequence_indices();
+  return model;
+}
+
+} // namespace fastrack::config
