@@ -1,0 +1,56 @@
+// A session's can.log played onto a CAN bus as one more client: every frame at its
+// recorded time on the replay clock (SYNC included: in a replay the log is the SYNC
+// producer). Frames from others on the bus (the daemon's NMT start) are read and let go.
+#pragma once
+
+#include <fastrack/balancer/can_endpoint.hpp>
+#include <fastrack/replay/replay_clock.hpp>
+#include <fastrack/session/can_log.hpp>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fastrack::replay {
+
+struct RecordedFrame {
+  TimeNs t = 0;
+  protocol::CanFrame frame;
+};
+
+/// Reads can.log whole; throws session::SessionError naming file and line.
+std::vector<RecordedFrame> load_recorded_can(const std::filesystem::path& can_log);
+
+class CanPlayer {
+public:
+  /// Connects to the bus (throws balancer::CanEndpointError).
+  CanPlayer(boost::asio::io_context& io, std::string_view endpoint,
+            const std::vector<RecordedFrame>& frames, const ReplayClock& clock);
+  void start();
+
+  std::uint64_t frames_sent() const { return sent_; }
+  std::uint64_t frames_heard() const { return heard_; }
+  /// Every frame handed to the bus (none still queued).
+  bool done() const { return next_ >= frames_.size(); }
+  bool drained() const { return done() && endpoint_->queued() == 0; }
+  const balancer::CanEndpoint& endpoint() const { return *endpoint_; }
+
+private:
+  void arm();
+
+  const std::vector<RecordedFrame>& frames_;
+  const ReplayClock& clock_;
+  std::unique_ptr<balancer::CanEndpoint> endpoint_;
+  boost::asio::steady_timer timer_;
+  std::size_t next_ = 0;
+  std::uint64_t sent_ = 0;
+  std::uint64_t heard_ = 0;
+  std::shared_ptr<int> life_ = std::make_shared<int>(0);
+};
+
+} // namespace fastrack::replay

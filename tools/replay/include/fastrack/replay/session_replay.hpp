@@ -1,0 +1,43 @@
+// `fastrack replay`: one session folder played back on one clock — the IMU as a
+// virtual 3DM-GX2 on a pty, the CAN frames onto a unix: bus, and (optionally) the
+// operator's attempts against a simulated tool controller.
+#pragma once
+
+#include <fastrack/fusion/types.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+
+namespace fastrack::replay {
+
+struct SessionReplayParams {
+  std::filesystem::path session;
+  std::optional<std::filesystem::path> imu_link; ///< symlink to the pty slave
+  std::optional<std::string> can;                ///< CAN endpoint, e.g. unix:/tmp/can.sock
+  std::optional<std::string> tool;               ///< tcp://127.0.0.1:PORT: run a tool simulator
+  std::optional<std::filesystem::path> tool_log; ///< its rundown log (JSON lines)
+  double speed = 1.0;
+  double linger_s = 0.2; ///< real time kept open after the last record (lets hosts read)
+};
+
+struct SessionReplaySummary {
+  std::uint64_t packets_recorded = 0;
+  std::uint64_t packets_sent = 0;
+  std::uint64_t packets_not_due = 0; ///< fell due outside continuous mode
+  std::uint64_t frames_recorded = 0;
+  std::uint64_t frames_sent = 0;
+  std::uint64_t frames_dropped = 0; ///< the bus did not take them
+  int attempts = 0;
+  int rundowns = 0;
+  double session_s = 0.0;
+  double wall_s = 0.0;
+};
+
+/// Runs until the session is done (or SIGINT/SIGTERM); writes a "ready" line to `log`
+/// once the pty link and the bus connection exist. Throws on set-up errors.
+SessionReplaySummary run_session_replay(const SessionReplayParams& params, std::ostream& log);
+
+} // namespace fastrack::replay

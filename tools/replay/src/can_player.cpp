@@ -1,0 +1,54 @@
+#include <fastrack/replay/can_player.hpp>
+
+#include <algorithm>
+
+namespace fastrack::replay {
+namespace {
+constexpr std::size_t kMaxInFlight = 512; ///< frames queued at the endpoint at once
+} // namespace
+
+std::vector<RecordedFrame> load_recorded_can(const std::filesystem::path& can_log) {
+  std::vector<RecordedFrame> frames;
+  session::CanLogReader reader(can_log);
+  session::CanLogRecord record;
+  while (reader.next(record)) {
+    frames.push_back({record.t, record.frame});
+  }
+  // candump logs are in time order; a merged log might not be: play it in time order.
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const RecordedFrame& a, const RecordedFrame& b) { return a.t < b.t; });
+  return frames;
+}
+
+CanPlayer::CanPlayer(boost::asio::io_context& io, std::string_view endpoint,
+                     const std::vector<RecordedFrame>& frames, const ReplayClock& clock)
+    : frames_(frames)
+    , clock_(clock)
+    , endpoint_(balancer::open_can_endpoint(io, endpoint))
+    , timer_(io) {}
+
+void CanPlayer::start() {
+  endpoint_->start([this](TimeNs, const protocol::CanFrame&) { ++heard_; },
+                   [](const std::string&) {});
+  arm();
+}
+
+void CanPlayer::arm() {
+  if (done()) {
+    return;
+  }
+  timer_.expires_at(clock_.wall_at(frames_[next_].t));
+  timer_.async_wait([this, alive = std::weak_ptr<int>(life_)](const boost::system::error_code& ec) {
+    if (alive.expired() || ec) {
+      return;
+    }
+    const TimeNs now = clock_.session_now();
+    while (!done() && frames_[next_].t <= now) {
+      endpoint_->send(frames_[next_++].frame);
+      ++sent_;
+    }
+    arm();
+  });
+}
+
+} // namespace fastrack::replay
