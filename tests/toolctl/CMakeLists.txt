@@ -1,0 +1,17 @@
+# Tool-controller driver tests over real transports: loopback TCP and a socat pty pair against
+# `fastrack toolsim`, and loopback TCP against an independent pymodbus 3.0.0 server.
+add_library(fastrack_toolctl_testing STATIC child_process.cpp)
+target_include_directories(fastrack_toolctl_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fastrack_toolctl_testing PRIVATE fastrack_build_flags)
+
+fastrack_test(toolctl_endpoint_test SOURCES endpoint_test.cpp LIBS fastrack_toolctl)
+fastrack_test(toolctl_toolsim_test SOURCES toolsim_cycle_test.cpp toolsim_rtu_test.cpp
+  LIBS fastrack_toolctl fastrack_toolctl_testing Boost::headers)
+fastrack_test(toolctl_pymodbus_test SOURCES pymodbus_peer_test.cpp
+  LIBS fastrack_toolctl fastrack_toolctl_testing)
+target_compile_definitions(toolctl_pymodbus_test PRIVATE
+  TOOLCTL_PEER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/modbus_peer.py")
+# The driver tests run `fastrack toolsim`.
+if(TARGET fastrack)
+  add_dependencies(toolctl_toolsim_test fastrack)
+endif()

@@ -1,0 +1,99 @@
+// A tightening-tool controller on the generic Modbus map (wire.md §3), served with libmodbus
+// over tcp:// (several clients at once, select loop) or rtu: (one serial line).
+//
+// Behaviour: PSET_ACTIVE follows PSET_SELECT (a write outside 0..999 gets exception 03,
+// ILLEGAL DATA VALUE); TOOL_ENABLE is cleared when WATCHDOG has not changed for
+// watchdog_timeout_ms; an attempt (trigger_attempt(), a control line, or the next entry of
+// `results` once the tool has been enabled for attempt_delay_ms) runs a rundown only while
+// enabled, READY, with a Pset selected and the previous result acknowledged — else it is
+// logged as refused; a rundown keeps RUNNING for rundown_ms, then writes the result block,
+// increments RESULT_SEQ and sets LAST_OK/LAST_NOK; RESULT_ACK clears the pending result;
+// FAULT_RESET clears a fault; dropping enable during a rundown aborts it (NOK, ERROR_CODE 2).
+// A Pset's own torque (TORQUE_TARGET 0) is, by this simulator's convention, Pset × 1 N·m.
+//
+//   ToolSimulator sim({.listen = "tcp://127.0.0.1:0", .log = dir / "tool.jsonl"});
+//   sim.start();                     // own thread; or run() on a thread of yours
+//   driver endpoint: "tcp://127.0.0.1:" + std::to_string(sim.port())
+//   sim.trigger_attempt(true);       // e.g. from a replay, at a truth.csv attempt row
+//   sim.stop();
+#pragma once
+
+#include <fastrack/config/station.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+namespace fastrack::toolsim {
+
+struct ToolSimulatorParams {
+  std::string listen = "tcp://127.0.0.1:0"; ///< tcp://HOST:PORT (0 = a free port) or rtu:…
+  config::ModbusMap map;                    ///< addresses (wire.md §3 defaults)
+  double rundown_ms = 300.0;                ///< how long RUNNING stays set
+  double watchdog_timeout_ms = 1000.0;      ///< wire.md §3: 1 s
+  std::vector<bool> results;                ///< scenario: outcomes of automatic attempts
+  double attempt_delay_ms = 200.0;          ///< enabled this long → the next scenario attempt
+  std::filesystem::path log;                ///< JSON lines of rundowns and refusals; empty: none
+  int max_clients = 8;                      ///< TCP connections served at once
+};
+
+/// What the simulated controller holds now (for control lines and in-process tests).
+struct ToolSimulatorState {
+  bool enabled = false;
+  bool running = false;
+  bool fault = false;
+  bool result_pending = false; ///< a result not yet acknowledged
+  int pset_active = 0;
+  std::int32_t torque_target_cnm = 0;
+  int bolt_index = 0;
+  std::uint16_t watchdog = 0;
+  std::uint32_t result_seq = 0;
+  int rundowns = 0; ///< rundowns that actually ran
+  int refused = 0;  ///< attempts that did not run
+  int watchdog_timeouts = 0;
+  int clients = 0; ///< connected TCP clients
+};
+
+class ToolSimulator {
+public:
+  /// Parses the endpoint, opens the log, binds the TCP port (or opens the serial line);
+  /// throws std::runtime_error / toolctl::EndpointError.
+  explicit ToolSimulator(ToolSimulatorParams params);
+  ~ToolSimulator();
+  ToolSimulator(const ToolSimulator&) = delete;
+  ToolSimulator& operator=(const ToolSimulator&) = delete;
+
+  /// Serves on a thread of its own.
+  void start();
+  /// Serves on the calling thread until stop().
+  void run();
+  /// Thread-safe; joins the thread start() made.
+  void stop();
+
+  /// The bound TCP port (useful with port 0); 0 for RTU.
+  std::uint16_t port() const;
+  /// The endpoint a client dials, e.g. "tcp://127.0.0.1:40123".
+  std::string client_endpoint() const;
+
+  /// The operator pulls the trigger: a rundown with this outcome if the tool may run.
+  /// Thread-safe. Returns true if the rundown started.
+  bool trigger_attempt(bool ok);
+  /// The controller faults (FAULT set, ERROR_CODE = code) until FAULT_RESET. Thread-safe.
+  void inject_fault(int error_code);
+  ToolSimulatorState state() const;
+
+  /// One control line: "attempt ok|nok", "fault CODE", "status"; returns the reply line
+  /// (a JSON object). Throws std::invalid_argument on a malformed line.
+  std::string control(std::string_view line);
+
+private:
+  class Server;
+  std::unique_ptr<Server> server_;
+  std::thread thread_;
+};
+
+} // namespace fastrack::toolsim

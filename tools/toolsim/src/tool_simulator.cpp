@@ -1,0 +1,264 @@
+// The simulator's server loop: one select() over the listening socket, the clients (TCP) or
+// the serial line (RTU), and a wake-up pipe; every request is answered from the model's
+// mapping under one mutex, so trigger_attempt() may come from any thread.
+#include "tool_model.hpp"
+
+#include <fastrack/toolctl/endpoint.hpp>
+#include <fastrack/toolctl/modbus_context.hpp>
+#include <fastrack/toolsim/tool_simulator.hpp>
+
+#include <modbus/modbus-tcp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fcntl.h>
+#include <mutex>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sstream>
+#include <stdexcept>
+#include <sys/select.h>
+#include <sys/socket.h>
+#include <thread>
+#include <unistd.h>
+
+namespace fastrack::toolsim {
+
+namespace {
+TimeNs steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+constexpr long kTickUs = 10000; // timers (watchdog, rundown end) resolve to 10 ms
+} // namespace
+
+class ToolSimulator::Server {
+public:
+  explicit Server(ToolSimulatorParams params)
+      : params_(std::move(params))
+      , endpoint_(toolctl::parse_endpoint(params_.listen, toolctl::EndpointUse::Listen))
+      , log_(params_.log)
+      , model_(params_, log_)
+      , ctx_(toolctl::new_modbus_context(endpoint_)) {
+    if (::pipe2(wake_, O_CLOEXEC | O_NONBLOCK) != 0) {
+      throw std::runtime_error(std::string("toolsim: pipe: ") + std::strerror(errno));
+    }
+    modbus_set_slave(ctx_.get(), endpoint_.unit.value_or(params_.map.unit));
+    if (endpoint_.transport == toolctl::Transport::Tcp) {
+      listen_fd_ = modbus_tcp_pi_listen(ctx_.get(), params_.max_clients);
+      if (listen_fd_ == -1) {
+        throw std::runtime_error("toolsim: listen on " + endpoint_.text + ": " +
+                                 modbus_strerror(errno));
+      }
+      sockaddr_storage addr{};
+      socklen_t len = sizeof addr;
+      if (::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&addr), &len) == 0) {
+        port_ = addr.ss_family == AF_INET6
+                    ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port)
+                    : ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port);
+      }
+    } else if (modbus_connect(ctx_.get()) == -1) {
+      throw std::runtime_error("toolsim: open " + endpoint_.device + ": " + modbus_strerror(errno));
+    }
+  }
+
+  ~Server() {
+    for (int fd : clients_) {
+      ::close(fd);
+    }
+    if (listen_fd_ != -1) {
+      ::close(listen_fd_);
+    }
+    ::close(wake_[0]);
+    ::close(wake_[1]);
+  }
+
+  void run() {
+    while (!stopping_.load()) {
+      fd_set readable;
+      FD_ZERO(&readable);
+      int max_fd = wake_[0];
+      FD_SET(wake_[0], &readable);
+      const int line = endpoint_.transport == toolctl::Transport::Tcp
+                           ? listen_fd_
+                           : modbus_get_socket(ctx_.get());
+      FD_SET(line, &readable);
+      max_fd = std::max(max_fd, line);
+      for (int fd : clients_) {
+        FD_SET(fd, &readable);
+        max_fd = std::max(max_fd, fd);
+      }
+      timeval timeout{0, kTickUs};
+      const int n = ::select(max_fd + 1, &readable, nullptr, nullptr, &timeout);
+      {
+        std::lock_guard lock(mutex_);
+        model_.tick(steady_ns());
+      }
+      if (n <= 0) {
+        continue;
+      }
+      if (FD_ISSET(wake_[0], &readable)) {
+        char drain[64];
+        while (::read(wake_[0], drain, sizeof drain) > 0) {
+        }
+      }
+      if (endpoint_.transport == toolctl::Transport::Rtu) {
+        if (FD_ISSET(line, &readable)) {
+          serve_one();
+        }
+        continue;
+      }
+      if (FD_ISSET(listen_fd_, &readable)) {
+        accept_client();
+      }
+      for (auto it = clients_.begin(); it != clients_.end();) {
+        if (FD_ISSET(*it, &readable)) {
+          modbus_set_socket(ctx_.get(), *it);
+          if (!serve_one()) {
+            ::close(*it);
+            it = clients_.erase(it);
+            std::lock_guard lock(mutex_);
+            model_.set_clients(static_cast<int>(clients_.size()));
+            continue;
+          }
+        }
+        ++it;
+      }
+    }
+  }
+
+  void stop() {
+    stopping_.store(true);
+    const char byte = 1;
+    [[maybe_unused]] const auto written = ::write(wake_[1], &byte, 1);
+  }
+
+  std::uint16_t port() const { return port_; }
+  const toolctl::Endpoint& endpoint() const { return endpoint_; }
+
+  bool attempt(bool ok) {
+    std::lock_guard lock(mutex_);
+    return model_.attempt(ok, steady_ns());
+  }
+  void inject_fault(int code) {
+    std::lock_guard lock(mutex_);
+    model_.inject_fault(code);
+  }
+  ToolSimulatorState state() {
+    std::lock_guard lock(mutex_);
+    return model_.state();
+  }
+
+private:
+  void accept_client() {
+    const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
+    if (fd == -1) {
+      return;
+    }
+    if (static_cast<int>(clients_.size()) >= params_.max_clients) {
+      ::close(fd); // more clients than the controller serves: refuse like a full device
+      return;
+    }
+    const int one = 1;
+    ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    clients_.push_back(fd);
+    std::lock_guard lock(mutex_);
+    model_.set_clients(static_cast<int>(clients_.size()));
+  }
+
+  /// Receives and answers one request; false if the connection is gone.
+  bool serve_one() {
+    std::uint8_t request[MODBUS_MAX_ADU_LENGTH];
+    const int length = modbus_receive(ctx_.get(), request);
+    if (length == 0) {
+      return true; // RTU: a request for another unit
+    }
+    if (length == -1) {
+      if (endpoint_.transport == toolctl::Transport::Rtu) {
+        modbus_flush(ctx_.get()); // a bad frame on the line: drop it, keep serving
+        if (errno == EIO) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(50)); // line hung up
+        }
+        return true;
+      }
+      return false;
+    }
+    std::lock_guard lock(mutex_);
+    const TimeNs now = steady_ns();
+    model_.tick(now);
+    const unsigned exception = model_.check_request(request, modbus_get_header_length(ctx_.get()));
+    if (exception != 0) {
+      modbus_reply_exception(ctx_.get(), request, exception);
+      return true;
+    }
+    modbus_reply(ctx_.get(), request, length, model_.mapping());
+    model_.after_request(now);
+    return true;
+  }
+
+  ToolSimulatorParams params_;
+  toolctl::Endpoint endpoint_;
+  RundownLog log_;
+  std::mutex mutex_;
+  ToolModel model_;
+  toolctl::ModbusContext ctx_;
+  int listen_fd_ = -1;
+  std::uint16_t port_ = 0;
+  std::vector<int> clients_;
+  int wake_[2] = {-1, -1};
+  std::atomic<bool> stopping_{false};
+};
+
+ToolSimulator::ToolSimulator(ToolSimulatorParams params)
+    : server_(std::make_unique<Server>(std::move(params))) {}
+
+ToolSimulator::~ToolSimulator() {
+  stop();
+}
+
+void ToolSimulator::start() {
+  if (!thread_.joinable()) {
+    thread_ = std::thread([this] { server_->run(); });
+  }
+}
+
+void ToolSimulator::run() {
+  server_->run();
+}
+
+void ToolSimulator::stop() {
+  server_->stop();
+  if (thread_.joinable()) {
+    thread_.join();
+  }
+}
+
+std::uint16_t ToolSimulator::port() const {
+  return server_->port();
+}
+
+std::string ToolSimulator::client_endpoint() const {
+  const toolctl::Endpoint& e = server_->endpoint();
+  if (e.transport == toolctl::Transport::Rtu) {
+    return toolctl::to_string(e);
+  }
+  toolctl::Endpoint dial = e;
+  dial.port = port();
+  return toolctl::to_string(dial);
+}
+
+bool ToolSimulator::trigger_attempt(bool ok) {
+  return server_->attempt(ok);
+}
+void ToolSimulator::inject_fault(int error_code) {
+  server_->inject_fault(error_code);
+}
+ToolSimulatorState ToolSimulator::state() const {
+  return server_->state();
+}
+
+} // namespace fastrack::toolsim
