@@ -12,4 +12,4 @@ file(GLOB fastrack_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fastrac
 get_property(tool_libs GLOBAL PROPERTY FASTRACK_TOOL_LIBS)
 add_executable(fastrack ${fastrack_sources})
 target_include_directories(fastrack PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fastrack)
-target_link_libraries(fastrack PRIVATE fastrack_build_flags CLI11::CLI11 ${tool_libs})
+target_link_libraries(fastrack PRIVATE fastrack_build_flags CLI11::CLI11 Boost::boost Threads::Threads ${tool_libs})

@@ -11,8 +11,13 @@ std::vector<RecordedAttempt> load_attempts(const std::filesystem::path& truth_cs
   session::TruthReader reader(truth_csv);
   session::TruthRow row;
   while (reader.next(row)) {
-    if (row.attempt && seen.insert(*row.attempt).second) {
-      attempts.push_back({row.t, *row.attempt, row.expect_enable.value_or(false)});
+    if (!row.attempt) {
+      continue;
+    }
+    if (seen.insert(*row.attempt).second) {
+      attempts.push_back({row.t, row.t, *row.attempt, row.expect_enable.value_or(false)});
+    } else if (!attempts.empty() && attempts.back().attempt == *row.attempt) {
+      attempts.back().t_end = row.t;
     }
   }
   return attempts;
@@ -27,26 +32,49 @@ ToolAttemptPlayer::ToolAttemptPlayer(boost::asio::io_context& io, toolsim::ToolS
     , timer_(io) {}
 
 void ToolAttemptPlayer::start() {
+  if (!attempts_.empty()) {
+    next_pull_ = attempts_.front().t;
+  }
   arm();
 }
+
+namespace {
+// How often a held trigger is tried again while the tool refuses.
+constexpr TimeNs kRetryPeriod = 50'000'000;
+} // namespace
 
 void ToolAttemptPlayer::arm() {
   if (next_ >= attempts_.size()) {
     return;
   }
-  timer_.expires_at(clock_.wall_at(attempts_[next_].t));
+  timer_.expires_at(clock_.wall_at(next_pull_));
   timer_.async_wait([this, alive = std::weak_ptr<int>(life_)](const boost::system::error_code& ec) {
     if (alive.expired() || ec) {
       return;
     }
-    ++pulled_;
-    // The outcome of a rundown that runs: OK (truth.csv records no torque result).
-    if (tool_.trigger_attempt(true)) {
-      ++ran_;
-    }
-    ++next_;
+    pull();
     arm();
   });
+}
+
+void ToolAttemptPlayer::pull() {
+  const RecordedAttempt& attempt = attempts_[next_];
+  if (next_pull_ == attempt.t) {
+    ++pulled_;
+  }
+  // The outcome of a rundown that runs: OK (truth.csv records no torque result).
+  const bool ran = tool_.trigger_attempt(true);
+  if (ran) {
+    ++ran_;
+  }
+  if (!ran && next_pull_ + kRetryPeriod <= attempt.t_end) {
+    next_pull_ += kRetryPeriod;
+    return;
+  }
+  ++next_;
+  if (next_ < attempts_.size()) {
+    next_pull_ = attempts_[next_].t;
+  }
 }
 
 } // namespace fastrack::replay

@@ -1,7 +1,10 @@
-// The operator's trigger pulls of a session (truth.csv `attempt` rows) played against a
-// simulated tool controller at their times on the replay clock: the first row of each
-// attempt number pulls the trigger once. Whether the tool runs is the simulator's
-// decision (enabled, Pset selected, ...); it logs rundowns and refusals.
+// The operator's trigger of a session (truth.csv `attempt` rows) played against a
+// simulated tool controller on the replay clock. The operator holds the trigger from
+// the first to the last row of an attempt: it is pulled at the first row and, while
+// the tool refuses, again every retry period until the last row — so a station that
+// enables a little late still gets its rundown, and one that never enables gets none.
+// Whether the tool runs is the simulator's decision (enabled, Pset selected, ...); it
+// logs rundowns and refusals.
 #pragma once
 
 #include <fastrack/fusion/types.hpp>
@@ -18,8 +21,9 @@
 namespace fastrack::replay {
 
 struct RecordedAttempt {
-  TimeNs t = 0;    ///< first truth row of the attempt
-  int attempt = 0; ///< its number
+  TimeNs t = 0;     ///< first truth row of the attempt
+  TimeNs t_end = 0; ///< last truth row of the attempt
+  int attempt = 0;  ///< its number
   bool expect_enable = false;
 };
 
@@ -37,12 +41,14 @@ public:
 
 private:
   void arm();
+  void pull();
 
   toolsim::ToolSimulator& tool_;
   std::vector<RecordedAttempt> attempts_;
   const ReplayClock& clock_;
   boost::asio::steady_timer timer_;
   std::size_t next_ = 0;
+  TimeNs next_pull_ = 0; ///< session time of the next pull of attempts_[next_]
   int pulled_ = 0;
   int ran_ = 0;
   std::shared_ptr<int> life_ = std::make_shared<int>(0);

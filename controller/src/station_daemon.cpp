@@ -1,0 +1,486 @@
+#include "station_daemon.hpp"
+
+#include "host_clock.hpp"
+
+#include <fastrack/balancer/balancer_station.hpp>
+#include <fastrack/config/station_model.hpp>
+#include <fastrack/gx2/gx2_station.hpp>
+#include <fastrack/interlock/describe.hpp>
+
+#include <boost/asio/post.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <type_traits>
+
+namespace fastrack::controller {
+
+namespace asio = boost::asio;
+
+namespace {
+
+std::chrono::nanoseconds ms_to_ns(double ms) {
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(ms * 1e6));
+}
+
+gx2::Gx2DriverParams imu_params(const config::Station& station, const DaemonOptions& o) {
+  gx2::Gx2DriverParams p = gx2::gx2_driver_params(station);
+  if (!o.imu_port.empty()) {
+    p.port = o.imu_port;
+  }
+  return p;
+}
+
+balancer::BalancerNodeParams balancer_params(const config::Station& station,
+                                             const DaemonOptions& o) {
+  balancer::BalancerNodeParams p = balancer::balancer_node_params(station);
+  if (!o.can.empty()) {
+    p.can = o.can;
+  }
+  p.sync_producer = p.sync_producer && o.sync_producer;
+  return p;
+}
+
+toolctl::ToolControllerParams tool_params(const config::Station& station, const DaemonOptions& o) {
+  toolctl::ToolControllerParams p = toolctl::params_from_station(station);
+  if (!o.tool.empty()) {
+    p.endpoint = o.tool;
+  }
+  return p;
+}
+
+std::unique_ptr<fusion::Tracker> build_tracker(const config::Station& station,
+                                               const DaemonOptions& o) {
+  fusion::TrackerOptions options;
+  options.particles = o.particles > 0 ? o.particles : station.tracker.particles;
+  auto tracker = fusion::make_tracker(o.tracker.empty() ? station.tracker.name : o.tracker,
+                                      config::to_station_model(station), options);
+  fusion::TrackerInit init;
+  if (station.tool.holder) {
+    // A cycle starts with the tool taken from its holder: a known pose (thesis §4.4.2).
+    init.mode = fusion::InitMode::Holder;
+  }
+  tracker->reset(init);
+  return tracker;
+}
+
+std::string fault_names(std::uint32_t faults) {
+  std::string out;
+  for (int i = 0; i < interlock::kFaultKinds; ++i) {
+    const auto kind = static_cast<interlock::FaultKind>(1u << i);
+    if ((faults & interlock::bit(kind)) != 0) {
+      out += (out.empty() ? "" : ",");
+      out += interlock::to_string(kind);
+    }
+  }
+  return out;
+}
+
+} // namespace
+
+StationDaemon::StationDaemon(asio::io_context& io, config::Station station, DaemonOptions options,
+                             std::ostream& log)
+    : io_(io)
+    , station_(std::move(station))
+    , options_(std::move(options))
+    , log_(log)
+    , tracker_(build_tracker(station_, options_))
+    , interlock_(station_)
+    , journal_(options_.journal)
+    , watchdog_timer_(io)
+    , status_timer_(io)
+    , signals_(io, SIGINT, SIGTERM) {
+  bolt_events_.reserve(16);
+}
+
+StationDaemon::~StationDaemon() = default;
+
+void StationDaemon::start() {
+  started_at_ = steady_now();
+  if (options_.record) {
+    recorder_.emplace(*options_.record, station_,
+                      can_log_iface(options_.can.empty() ? station_.balancer.can : options_.can));
+  }
+
+  signals_.async_wait([this](const boost::system::error_code& ec, int signo) {
+    if (!ec) {
+      shutdown(signo == SIGTERM ? "SIGTERM" : "SIGINT");
+    }
+  });
+
+  tool_ = std::make_unique<toolctl::ToolController>(tool_params(station_, options_));
+  tool_->set_event_handler([this](toolctl::ToolEvent e) {
+    // Called on the Modbus driver's thread: hand the event to the loop.
+    asio::post(io_, [this, e = std::move(e)] { on_tool_event(e); });
+  });
+
+  gx2::Gx2Handlers imu_handlers;
+  imu_handlers.on_sample = [this](const ImuSample& s) { on_imu(s); };
+  imu_handlers.on_event = [this](const gx2::Gx2Event& e) { on_gx2_event(e); };
+  if (recorder_) {
+    imu_handlers.on_rx_bytes = [this](TimeNs t, std::span<const std::uint8_t> b) {
+      recorder_->imu_bytes(t, false, b);
+    };
+    imu_handlers.on_tx_bytes = [this](TimeNs t, std::span<const std::uint8_t> b) {
+      recorder_->imu_bytes(t, true, b);
+    };
+  }
+  imu_ = std::make_unique<gx2::Gx2Driver>(io_, imu_params(station_, options_), imu_handlers);
+
+  balancer::BalancerHandlers can_handlers;
+  can_handlers.on_position = [this](const PositionSample& p) { on_position(p); };
+  can_handlers.on_event = [this](const balancer::BalancerEvent& e) { on_balancer_event(e); };
+  if (recorder_) {
+    auto record = [this](TimeNs t, const protocol::CanFrame& f) { recorder_->can_frame(t, f); };
+    can_handlers.on_rx_frame = record;
+    can_handlers.on_tx_frame = record;
+  }
+  balancer_ = std::make_unique<balancer::BalancerNode>(io_, balancer_params(station_, options_),
+                                                       can_handlers);
+
+  status_server_ = std::make_unique<StatusServer>(
+      io_, options_.status_socket, [this] { return to_json(status()); },
+      [this](const std::string& line) { on_operator_command(line); });
+
+  // An open cycle in the journal (a crash, a power cut) resumes where it stopped.
+  const TimeNs now = steady_now();
+  if (auto open = journal_.open_cycle()) {
+    if (station_.interlock.resume_open_cycle) {
+      cycle_id_ = open->cycle.id;
+      const std::vector<int> ok = open->ok_positions();
+      log_line("resuming cycle " + std::to_string(open->cycle.id) + " with " +
+               std::to_string(ok.size()) + " bolt(s) already OK");
+      handle(interlock_.resume_cycle(now, ok));
+    } else {
+      journal_.end_cycle(open->cycle.id, clock_.to_wall(now), journal::CycleState::Aborted);
+      log_line("cycle " + std::to_string(open->cycle.id) + " was open at start-up: aborted");
+    }
+  }
+  if (!cycle_id_ && options_.start_cycle) {
+    handle(interlock_.update_command(interlock::OperatorCommand::CycleStart, now));
+  }
+
+  tool_->start();
+  imu_->start();
+  balancer_->start();
+  send_command();
+  arm_watchdog();
+  arm_status();
+  log_line("stationd started: station " + station_.name + ", tracker " +
+           std::string(tracker_->name()));
+}
+
+void StationDaemon::shutdown(const std::string& why) {
+  if (stopping_) {
+    return;
+  }
+  stopping_ = true;
+  log_line("stopping (" + why + "): tool disabled");
+  if (tool_) {
+    tool_->post(ToolCommand{}); // enable off first, whatever the interlock last wanted
+    tool_->stop();              // writes enable off on a live link, joins the thread
+  }
+  if (imu_) {
+    imu_->stop();
+  }
+  if (balancer_) {
+    balancer_->stop();
+  }
+  if (status_server_) {
+    status_server_->stop();
+  }
+  if (recorder_) {
+    recorder_->flush();
+  }
+  watchdog_timer_.cancel();
+  status_timer_.cancel();
+  signals_.cancel();
+  io_.stop();
+}
+
+void StationDaemon::on_imu(const ImuSample& sample) {
+  last_imu_ = sample.arrival;
+  ++imu_samples_;
+  tracker_->update_imu(sample);
+  take_tracker_events();
+  handle(interlock_.update_track(tracker_->state(), sample.arrival, links()));
+}
+
+void StationDaemon::on_position(const PositionSample& sample) {
+  last_position_ = sample.t;
+  ++positions_;
+  tracker_->update_position(sample);
+}
+
+void StationDaemon::on_balancer_event(const balancer::BalancerEvent& event) {
+  using K = balancer::BalancerEventKind;
+  if (event.kind == K::Valid) {
+    balancer_valid_ = true;
+  } else if (event.kind == K::Invalid || event.kind == K::BusLost) {
+    balancer_valid_ = false;
+  }
+  log_line(std::string("balancer: ") + balancer::to_string(event.kind) +
+           (event.detail.empty() ? "" : ": " + event.detail));
+  if (!balancer_valid_) {
+    handle(interlock_.update_links(steady_now(), links()));
+  }
+}
+
+void StationDaemon::on_gx2_event(const gx2::Gx2Event& event) {
+  imu_streaming_ = event.kind == gx2::Gx2EventKind::Streaming;
+  log_line(std::string("imu: ") + gx2::to_string(event.kind) +
+           (event.detail.empty() ? "" : ": " + event.detail));
+  if (!imu_streaming_) {
+    handle(interlock_.update_links(steady_now(), links()));
+  }
+}
+
+void StationDaemon::on_tool_event(const toolctl::ToolEvent& event) {
+  if (stopping_) {
+    return;
+  }
+  std::visit(
+      [this](const auto& e) {
+        using T = std::decay_t<decltype(e)>;
+        if constexpr (std::is_same_v<T, toolctl::ToolLinkUp>) {
+          log_line("tool controller: link up on " + e.endpoint);
+        } else if constexpr (std::is_same_v<T, toolctl::ToolStatus>) {
+          interlock::ToolStatus s;
+          s.t = e.t;
+          s.ready = e.ready;
+          s.running = e.running;
+          s.fault = e.fault;
+          s.pset_active = e.pset_active;
+          handle(interlock_.update_tool_status(s));
+        } else if constexpr (std::is_same_v<T, toolctl::ToolPsetReadback>) {
+          interlock::PsetReadback r;
+          r.t = e.t;
+          r.sequence_index = e.sequence_index;
+          r.pset = e.pset;
+          r.torque_cnm = e.torque_cnm;
+          r.pset_active = e.pset_active;
+          r.torque_readback_cnm = e.torque_readback_cnm;
+          handle(interlock_.update_pset_readback(r));
+        } else if constexpr (std::is_same_v<T, toolctl::ToolEnableSent>) {
+          if (e.enable) {
+            log_line("tool: ENABLE sent for " + interlock::bolt_id(station_, e.bolt) + " (pset " +
+                     std::to_string(e.pset) + ", " +
+                     std::to_string(static_cast<double>(e.torque_cnm) / 100.0) + " N·m)");
+          }
+        } else if constexpr (std::is_same_v<T, toolctl::ToolResult>) {
+          interlock::ToolResult r;
+          r.t = e.t;
+          r.result_seq = e.result_seq;
+          r.ok = e.ok;
+          r.torque_status = e.torque_status;
+          r.angle_status = e.angle_status;
+          r.final_torque_cnm = e.final_torque_cnm;
+          r.final_angle_ddeg = e.final_angle_ddeg;
+          r.pset = e.result_pset;
+          handle(interlock_.update_tool_result(r));
+        } else if constexpr (std::is_same_v<T, toolctl::ToolFault>) {
+          log_line("tool controller fault: " + e.what);
+          handle(interlock_.update_tool_error(e.t, e.error_number));
+        }
+      },
+      event);
+  send_command();
+}
+
+void StationDaemon::on_operator_command(const std::string& line) {
+  using C = interlock::OperatorCommand;
+  const TimeNs now = steady_now();
+  if (line == "cycle-start") {
+    handle(interlock_.update_command(C::CycleStart, now));
+  } else if (line == "cycle-stop") {
+    handle(interlock_.update_command(C::CycleStop, now));
+  } else if (line == "ack") {
+    handle(interlock_.update_command(C::AlarmAcknowledge, now));
+  } else if (line == "reset") {
+    handle(interlock_.update_command(C::FaultReset, now));
+  } else {
+    return; // "status" or empty: nothing to do
+  }
+  log_line("operator command: " + line);
+}
+
+void StationDaemon::take_tracker_events() {
+  bolt_events_.clear();
+  tracker_->take_events(bolt_events_);
+  for (const auto& e : bolt_events_) {
+    last_identified_ = e;
+    std::string text = std::string(e.revision ? "bolt revised: " : "bolt identified: ") +
+                       interlock::bolt_id(station_, e.bolt) + " (fastening " +
+                       std::to_string(e.fastening_index + 1) + ", candidates";
+    for (const auto c : e.candidates) {
+      text += " " + interlock::bolt_id(station_, c);
+    }
+    log_line(text + ")");
+    journal_.record_event(journal::EventRecord{cycle_id_, clock_.to_wall(e.t),
+                                               e.revision ? "BoltRevised" : "BoltIdentified",
+                                               interlock::bolt_id(station_, e.bolt), "", text});
+  }
+}
+
+void StationDaemon::handle(std::span<const interlock::Event> events) {
+  for (const auto& e : events) {
+    journal_event(e);
+  }
+  send_command();
+}
+
+void StationDaemon::journal_event(const interlock::Event& e) {
+  using K = interlock::EventKind;
+  const std::string text = interlock::describe(e, station_);
+  switch (e.kind) {
+  case K::CycleStarted:
+    if (e.source != interlock::CycleSource::Resume || !cycle_id_) {
+      cycle_id_ = journal_.start_cycle(station_.name, station_.sequence, clock_.to_wall(e.t));
+    }
+    break;
+  case K::CycleCompleted:
+  case K::CycleAborted:
+    if (cycle_id_) {
+      journal_.end_cycle(*cycle_id_, clock_.to_wall(e.t),
+                         e.kind == K::CycleCompleted ? journal::CycleState::Complete
+                                                     : journal::CycleState::Aborted);
+      cycle_id_.reset();
+    }
+    break;
+  case K::FasteningResult: {
+    journal::FasteningRecord f;
+    f.cycle = cycle_id_.value_or(0);
+    f.time = clock_.to_wall(e.t);
+    f.bolt = interlock::bolt_id(station_, e.bolt_due);
+    f.sequence_index = e.sequence_index;
+    f.pset = e.result.requested_pset;
+    f.torque_target_cnm = e.result.torque_target_cnm;
+    f.ok = e.result.ok;
+    f.final_torque_cnm = e.result.final_torque_cnm;
+    f.final_angle_ddeg = e.result.final_angle_ddeg;
+    f.tip = {e.tip.x(), e.tip.y(), e.tip.z()};
+    f.identified_by = std::string(tracker_->name()) + " tolerance";
+    f.confidence = e.confidence;
+    f.attempt = e.result.attempt;
+    journal_.record_fastening(f); // committed (synchronous FULL) before we go on
+    if (e.result.ok) {
+      ++fastenings_ok_;
+    }
+    break;
+  }
+  case K::Blocked:
+    ++blocked_;
+    break;
+  default:
+    break;
+  }
+  if (e.kind == K::Blocked || e.kind == K::Alarm || e.kind == K::Fault ||
+      e.kind == K::FaultCleared || e.kind == K::AlarmAcknowledged || e.kind == K::FasteningResult ||
+      e.kind == K::CycleStarted || e.kind == K::CycleCompleted || e.kind == K::CycleAborted) {
+    journal_.record_event(journal::EventRecord{
+        cycle_id_, clock_.to_wall(e.t), interlock::to_string(e.kind),
+        interlock::bolt_id(station_, e.bolt_at), interlock::bolt_id(station_, e.bolt_due), text});
+  }
+  log_line(text);
+}
+
+void StationDaemon::send_command() {
+  if (stopping_ || !tool_) {
+    return;
+  }
+  const ToolCommand& c = interlock_.command();
+  const bool same = posted_once_ && c.enable == posted_.enable && c.bolt == posted_.bolt &&
+                    c.sequence_index == posted_.sequence_index && c.pset == posted_.pset &&
+                    c.torque_cnm == posted_.torque_cnm;
+  if (!same) {
+    tool_->post(c); // the driver's mailbox: latest wins, never blocks
+    posted_ = c;
+    posted_once_ = true;
+  }
+}
+
+interlock::LinkTimes StationDaemon::links() const {
+  interlock::LinkTimes l;
+  l.imu = imu_streaming_ ? last_imu_ : interlock::kNever;
+  l.balancer = balancer_valid_ ? last_position_ : interlock::kNever;
+  const TimeNs tool = tool_ ? tool_->last_good_exchange() : 0;
+  l.tool = (tool_ && tool_->link_up() && tool != 0) ? tool : interlock::kNever;
+  return l;
+}
+
+void StationDaemon::arm_watchdog() {
+  watchdog_timer_.expires_after(ms_to_ns(options_.watchdog_period_ms));
+  watchdog_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (ec || stopping_) {
+      return;
+    }
+    // Staleness must be seen even when no sample comes at all (the IMU stream stopped).
+    handle(interlock_.update_links(steady_now(), links()));
+    arm_watchdog();
+  });
+}
+
+void StationDaemon::arm_status() {
+  status_timer_.expires_after(ms_to_ns(options_.status_period_s * 1e3));
+  status_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (ec || stopping_) {
+      return;
+    }
+    log_line(to_log_line(status()));
+    if (recorder_) {
+      recorder_->flush();
+    }
+    arm_status();
+  });
+}
+
+StationStatus StationDaemon::status() const {
+  const TimeNs now = steady_now();
+  const auto age_ms = [now](TimeNs t) {
+    return t == interlock::kNever || t == 0 ? -1.0 : static_cast<double>(now - t) / 1e6;
+  };
+  const interlock::InterlockStatus is = interlock_.status();
+  const TrackState& track = tracker_->state();
+  StationStatus s;
+  s.station = station_.name;
+  s.uptime_s = static_cast<double>(now - started_at_) / 1e9;
+  s.cycle_active = is.cycle_active;
+  s.cycle_id = cycle_id_.value_or(0);
+  s.sequence_index = is.sequence_index;
+  s.sequence_length = is.sequence_length;
+  s.bolts_done = is.bolts_done;
+  s.due_bolt = interlock::bolt_id(station_, is.due_bolt);
+  s.bolt_at = interlock::bolt_id(station_, is.bolt_at);
+  s.enabled = is.enabled;
+  s.disable_reason = interlock::to_string(is.reason);
+  s.alarm = interlock::to_string(is.alarm);
+  s.faults = is.faults;
+  s.fault_text = fault_names(is.faults);
+  s.tip = track.tip;
+  s.tip_sigma_mm = track.tip_sigma * 1e3;
+  s.tracker_valid = track.valid;
+  s.tracker = std::string(tracker_->name());
+  s.imu_age_ms = age_ms(last_imu_);
+  s.balancer_age_ms = age_ms(last_position_);
+  s.tool_age_ms = tool_ ? age_ms(tool_->last_good_exchange()) : -1.0;
+  s.imu_streaming = imu_streaming_;
+  s.balancer_valid = balancer_valid_;
+  s.tool_link_up = tool_ && tool_->link_up();
+  s.imu_samples = imu_samples_;
+  s.imu_checksum_errors = imu_ ? imu_->counters().parser.checksum_errors : 0;
+  s.positions = positions_;
+  s.fastenings_ok = fastenings_ok_;
+  s.blocked = blocked_;
+  return s;
+}
+
+void StationDaemon::log_line(const std::string& text) {
+  const double t = static_cast<double>(steady_now() - started_at_) / 1e9;
+  std::ostringstream o;
+  o << "[" << std::fixed << std::setprecision(3) << std::setw(9) << t << "] " << text << "\n";
+  log_ << o.str() << std::flush;
+}
+
+} // namespace fastrack::controller

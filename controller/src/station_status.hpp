@@ -1,0 +1,48 @@
+// What a person (or `fastrack status`) sees of the running station: one flat
+// record, rendered as a log line once a second and as JSON on the status socket.
+#pragma once
+
+#include <fastrack/fusion/types.hpp>
+
+#include <cstdint>
+#include <string>
+
+namespace fastrack::controller {
+
+struct StationStatus {
+  std::string station;
+  double uptime_s = 0.0;
+  bool cycle_active = false;
+  std::int64_t cycle_id = 0;
+  int sequence_index = -1; ///< due position, -1 without a cycle
+  int sequence_length = 0;
+  int bolts_done = 0;
+  std::string due_bolt; ///< id, empty without a cycle
+  std::string bolt_at;  ///< id of the bolt whose tolerance holds the tip, or empty
+  bool enabled = false;
+  std::string disable_reason;
+  std::string alarm;        ///< "none" or the latched alarm
+  std::uint32_t faults = 0; ///< interlock FaultKind bits
+  std::string fault_text;   ///< names of the active faults, comma separated
+  Eigen::Vector3d tip{0, 0, 0};
+  double tip_sigma_mm = 0.0;
+  bool tracker_valid = false;
+  std::string tracker;
+  // Sensor health: age of the last good sample, -1 = none yet.
+  double imu_age_ms = -1.0;
+  double balancer_age_ms = -1.0;
+  double tool_age_ms = -1.0;
+  bool imu_streaming = false;
+  bool balancer_valid = false;
+  bool tool_link_up = false;
+  std::uint64_t imu_samples = 0;
+  std::uint64_t imu_checksum_errors = 0;
+  std::uint64_t positions = 0;
+  std::uint64_t fastenings_ok = 0;
+  std::uint64_t blocked = 0;
+};
+
+std::string to_json(const StationStatus& s);
+std::string to_log_line(const StationStatus& s);
+
+} // namespace fastrack::controller

@@ -1,0 +1,7 @@
+fastrack_test(fusion_calibration_test
+  SOURCES six_pose_test.cpp nine_param_test.cpp pose_finder_test.cpp gyro_calibration_test.cpp
+  LIBS fastrack_fusion)
+# The calibrate tool: the guide and the session calibration (imu.log -> report -> station file).
+fastrack_test(fusion_calibration_tool_test
+  SOURCES calibrate_tool_test.cpp
+  LIBS fastrack_calibrate fastrack_session fastrack_protocol fastrack_config)

@@ -1,0 +1,3 @@
+fastrack_test(fusion_detectors_test
+  SOURCES fuzzy_test.cpp stationary_test.cpp fastening_test.cpp holder_test.cpp
+  LIBS fastrack_fusion)

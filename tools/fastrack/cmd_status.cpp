@@ -1,0 +1,107 @@
+// `fastrack status [--socket PATH] [--json] [--command C]`: asks the running
+// stationd for cycle, due bolt, tip position, enable state and sensor health;
+// with --command it first gives the operator command C (cycle-start,
+// cycle-stop, ack, reset).
+#include "subcommand.hpp"
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/local/stream_protocol.hpp>
+#include <boost/asio/read.hpp>
+#include <boost/asio/write.hpp>
+
+#include <iostream>
+#include <regex>
+#include <string>
+
+namespace fastrack::tools {
+namespace {
+
+struct StatusOptions {
+  std::string socket = "/run/fastrack/stationd.sock";
+  bool json = false;
+  std::string command = "status";
+};
+
+std::string field(const std::string& json, const std::string& key) {
+  // The daemon's status line is one flat JSON object of known keys; a regex
+  // per key is enough to show it to a person.
+  const std::regex pattern("\"" + key + "\":(\"[^\"]*\"|\\[[^\\]]*\\]|[^,}]*)");
+  std::smatch m;
+  if (!std::regex_search(json, m, pattern)) {
+    return "?";
+  }
+  std::string v = m[1];
+  if (!v.empty() && v.front() == '"') {
+    v = v.substr(1, v.size() - 2);
+  }
+  return v;
+}
+
+int run_status(const StatusOptions& o) {
+  namespace asio = boost::asio;
+  asio::io_context io;
+  asio::local::stream_protocol::socket socket(io);
+  boost::system::error_code ec;
+  socket.connect(asio::local::stream_protocol::endpoint(o.socket), ec);
+  if (ec) {
+    std::cerr << "fastrack status: " << o.socket << ": " << ec.message()
+              << " (is stationd running with this --status-socket?)\n";
+    return 1;
+  }
+  const std::string request = o.command + "\n";
+  asio::write(socket, asio::buffer(request), ec);
+  std::string reply;
+  if (!ec) {
+    asio::read(socket, asio::dynamic_buffer(reply), ec);
+  }
+  if (ec && ec != asio::error::eof) {
+    std::cerr << "fastrack status: " << o.socket << ": " << ec.message() << "\n";
+    return 1;
+  }
+  while (!reply.empty() && (reply.back() == '\n' || reply.back() == '\r')) {
+    reply.pop_back();
+  }
+  if (o.json) {
+    std::cout << reply << "\n";
+    return 0;
+  }
+  std::cout << "station         " << field(reply, "station") << "\n"
+            << "cycle           "
+            << (field(reply, "cycle_active") == "true"
+                    ? field(reply, "cycle_id") + " (" + field(reply, "bolts_done") + "/" +
+                          field(reply, "sequence_length") + " done)"
+                    : std::string("none"))
+            << "\n"
+            << "due bolt        " << field(reply, "due_bolt") << "\n"
+            << "tip at          " << field(reply, "bolt_at") << "  " << field(reply, "tip")
+            << " m\n"
+            << "tool            "
+            << (field(reply, "enabled") == "true" ? std::string("ENABLED")
+                                                  : "disabled: " + field(reply, "disable_reason"))
+            << "\n"
+            << "alarm           " << field(reply, "alarm") << "\n"
+            << "faults          " << field(reply, "fault_text") << "\n"
+            << "imu             " << field(reply, "imu_streaming") << ", last "
+            << field(reply, "imu_age_ms") << " ms ago, " << field(reply, "imu_samples")
+            << " samples, " << field(reply, "imu_checksum_errors") << " checksum errors\n"
+            << "balancer        valid " << field(reply, "balancer_valid") << ", last "
+            << field(reply, "balancer_age_ms") << " ms ago\n"
+            << "tool controller link " << field(reply, "tool_link_up") << ", last "
+            << field(reply, "tool_age_ms") << " ms ago\n";
+  return 0;
+}
+
+const RegisterSubcommand registration{
+    "status", "Show the running stationd's cycle, due bolt, tip, enable state and sensor health",
+    [](CLI::App& app) {
+      auto o = std::make_shared<StatusOptions>();
+      app.add_option("--socket", o->socket, "stationd's status socket")->capture_default_str();
+      app.add_flag("--json", o->json, "print the daemon's JSON record as it is");
+      app.add_option("--command", o->command, "operator command to give first")
+          ->check(CLI::IsMember({"status", "cycle-start", "cycle-stop", "ack", "reset"}));
+      return [o] { return run_status(*o); };
+    }};
+
+} // namespace
+} // namespace fastrack::tools
