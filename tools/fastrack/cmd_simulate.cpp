@@ -1,0 +1,68 @@
+// fastrack simulate: write a simulated session folder (wire.md §4) from a station and a
+// scenario, deterministic per seed.
+#include "subcommand.hpp"
+
+#include <fastrack/sim/session_simulator.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <string>
+
+namespace fastrack::tools {
+namespace {
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) {
+    out += (out.empty() ? "" : " ") + s;
+  }
+  return out.empty() ? "-" : out;
+}
+
+int run_simulate(const sim::SimulationOptions& options) {
+  const sim::SimulationSummary s = sim::simulate_session(options);
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  std::printf(
+      "session %s: %.1f s, %llu IMU samples, %llu SYNCs, %llu CAN frames\n",
+      options.out.string().c_str(), s.duration_s, static_cast<unsigned long long>(s.imu_samples),
+      static_cast<unsigned long long>(s.syncs), static_cast<unsigned long long>(s.can_frames));
+  std::printf("station %s, seed %llu%s\n", s.station_file.string().c_str(),
+              static_cast<unsigned long long>(options.seed),
+              options.ideal ? ", ideal sensors" : "");
+  std::printf("attempts %d, fastened: %s, open: %s\n", s.attempts, join(s.fastened).c_str(),
+              join(s.open).c_str());
+  std::printf("GX2 timer starts at %u, wraps at %.2f s; %llu gyro samples saturated; "
+              "%llu TPDO2 missing\n",
+              s.timer_start, s.timer_wrap_s, static_cast<unsigned long long>(s.saturated_samples),
+              static_cast<unsigned long long>(s.missing_tpdo));
+  const auto& e = s.imu_errors;
+  std::printf("drawn gyro bias [%.4f %.4f %.4f] °/s, accel bias [%.4f %.4f %.4f] m/s²\n",
+              e.gyro_bias[0] * kDeg, e.gyro_bias[1] * kDeg, e.gyro_bias[2] * kDeg, e.accel_bias[0],
+              e.accel_bias[1], e.accel_bias[2]);
+  return 0;
+}
+
+const RegisterSubcommand reg{
+    "simulate", "Write a simulated session (imu.log, can.log, truth.csv) from a scenario",
+    [](CLI::App& app) -> std::function<int()> {
+      auto options = std::make_shared<sim::SimulationOptions>();
+      auto station = std::make_shared<std::string>();
+      app.add_option("--scenario", options->scenario, "scenario file (TOML)")->required();
+      app.add_option("--station", *station,
+                     "station file (default: the scenario's `station`, relative to it)");
+      app.add_option("--seed", options->seed, "random seed; the same seed gives the same files")
+          ->default_val(1);
+      app.add_option("--out", options->out, "session folder to write")->required();
+      app.add_flag("--ideal", options->ideal, "no sensor errors (physics checks)");
+      return [options, station]() {
+        if (!station->empty()) {
+          options->station = *station;
+        }
+        return run_simulate(*options);
+      };
+    }};
+
+} // namespace
+} // namespace fastrack::tools
