@@ -37,11 +37,12 @@ struct KfFuzzyParams {
 /// One position-KF axis shares its covariance with the others: F, H, Q and R are the
 /// same for x, y and z, so one Riccati recursion serves all three (only Γu differs).
 struct KfFuzzyState {
-  Eigen::Matrix<double, 7, 1> x_ori; ///< [q0 q1 q2 q3 ωx ωy ωz]
-  Eigen::Matrix<double, 7, 7> p_ori; ///< its covariance
-  Eigen::Matrix3d x_pos;             ///< column per axis: [P V A]ᵀ, fixed frame
-  Eigen::Matrix3d p_pos;             ///< shared covariance of [P V A]
-  TimeNs t_kf = 0;                   ///< time of the position KF's state
+  Eigen::Matrix<double, 7, 1> x_ori =
+      Eigen::Matrix<double, 7, 1>::Zero(); ///< [q0 q1 q2 q3 ωx ωy ωz]
+  Eigen::Matrix<double, 7, 7> p_ori = Eigen::Matrix<double, 7, 7>::Zero(); ///< its covariance
+  Eigen::Matrix3d x_pos = Eigen::Matrix3d::Zero(); ///< column per axis: [P V A]ᵀ, fixed frame
+  Eigen::Matrix3d p_pos = Eigen::Matrix3d::Zero(); ///< shared covariance of [P V A]
+  TimeNs t_kf = 0;                                 ///< time of the position KF's state
   TimeNs t_imu = 0;
   bool started = false;
   bool oriented = false;

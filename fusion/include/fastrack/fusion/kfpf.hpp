@@ -1,0 +1,64 @@
+// The KF-PF tracker (algorithms.md §5, Option 3; thesis Ch. 6): a particle
+// filter over the orientation whose particles each carry a position Kalman
+// filter; the likelihood compares each particle's open-loop calculated track
+// with its KF track over a window (6-10, 6-15). Bolts are identified per
+// particle with a multi-hypothesis sequence (§3, 6-18..6-22) and fix the
+// orientation at contact (§4, 5-19).
+#pragma once
+
+#include <fastrack/fusion/kfpf_params.hpp>
+#include <fastrack/fusion/kfpf_state.hpp>
+#include <fastrack/fusion/tracker.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace fastrack::fusion {
+
+class KfPf final : public Tracker {
+public:
+  KfPf(const StationModel& station, const KfPfParams& params, std::uint64_t seed = 1);
+
+  std::string_view name() const override { return "kfpf"; }
+  void reset(const TrackerInit& init) override;
+  void update_imu(const ImuSample& sample) override;
+  void update_position(const PositionSample& sample) override;
+  const TrackState& state() const override { return out_; }
+  void take_events(std::vector<BoltEvent>& out) override;
+
+  const KfPfParams& params() const { return params_; }
+  const StationModel& station() const { return station_; }
+  const KfPfState& filter_state() const { return st_; }
+  void set_state(const KfPfState& state) { st_ = state; }
+  /// Seed of the particle filter's random source (takes effect now and at every reset).
+  void set_seed(std::uint64_t seed);
+  /// Particle i's orientation (tool -> fixed).
+  Eigen::Quaterniond particle(std::size_t i) const;
+  /// Bolts identified so far, resolved sequence (provisional ones excluded).
+  const std::vector<BoltIndex>& identified_sequence() const { return st_.identified; }
+
+private:
+  void finish_initialisation();
+  void draw_particles(const Eigen::Quaterniond& centre, double sigma, bool spread_yaw,
+                      const Eigen::Vector3d& mean_force);
+  void step_particles(const Eigen::Vector3d& omega, const Eigen::Vector3d& force, double dt,
+                      TimeNs t);
+  void predict_means(double dt);
+  void apply_process_noise(double dt);
+  double tip_spread() const;
+  void end_window();
+  void detect_stationary_imu(const Eigen::Vector3d& omega, const Eigen::Vector3d& force, TimeNs t);
+  void publish(TimeNs t);
+  double noise_scale() const;
+
+  StationModel station_;
+  KfPfParams params_;
+  TrackerInit init_;
+  KfPfState st_;
+  std::uint64_t seed_ = 1;
+  TrackState out_;
+  std::vector<BoltEvent> events_;
+};
+
+} // namespace fastrack::fusion

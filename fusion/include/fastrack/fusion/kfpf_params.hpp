@@ -1,0 +1,78 @@
+// Every tunable of the KF-PF (algorithms.md §5, Option 3), with its unit and
+// default. Defaults were chosen on the BROAD sessions (see tests/evaluate and
+// the integrator report); thesis values are cited where they apply.
+#pragma once
+
+#include <fastrack/fusion/fastening_detector.hpp>
+#include <fastrack/fusion/kfpf_position_filter.hpp>
+
+namespace fastrack::fusion {
+
+/// How a window's particles are weighed.
+enum class KfPfLikelihood {
+  Ape,        ///< the thesis: APE of the calculated vs the KF track (6-10), weights (6-15)
+  Innovation, ///< the position KF's innovations: w ∝ exp(−Σ‖z − P⁻‖² / (2·S·T))
+};
+
+/// What the tracker reports as its orientation.
+enum class KfPfOutput {
+  BestParticle, ///< the particle with the highest weight at the last resampling
+  WeightedMean, ///< the normalised weighted mean of the particle quaternions
+};
+
+struct KfPfParams {
+  int particles = 20; ///< N (thesis: 5, 20, 80; 20 chosen)
+
+  /// Process noise on ω as an angle random walk, rad/√s: each IMU step adds a
+  /// zero-mean Gaussian rate of σ = noise/√Δt per axis (§5 choice). The thesis'
+  /// "covariance 0.006" at 100 Hz is 0.077 rad/s per step, i.e. 0.0077 rad/√s.
+  double orientation_noise = 0.004;
+  /// The noise is drawn once per this period (the thesis' 100 Hz step), s.
+  double noise_period_s = 0.01;
+  /// Unknown initial orientation: the noise starts this many times higher...
+  double unknown_noise_gain = 4.0;
+  /// ...and decreases linearly to its final value over this much moving time, s
+  /// (thesis, 20 particles: ×16 over 150 s; see kfpf_params_for).
+  double unknown_noise_settle_s = 20.0;
+  /// 1σ of the tight Gaussian around a known initial orientation, rad.
+  double known_init_sigma = 0.005;
+
+  double window_s = 0.5;               ///< ΔT_s, s of motion between resamplings (thesis: 1 s)
+  double first_window_unknown_s = 3.0; ///< ΔT_1 when the orientation is unknown
+  /// Floor on σ of (6-15), in APE's unit (m summed over the window's samples):
+  /// σ = max((mean APE − min APE)/3, floor). 0 is the thesis' rule.
+  double likelihood_sigma_floor_m = 0.0;
+  KfPfLikelihood likelihood = KfPfLikelihood::Innovation;
+  /// Innovation likelihood only: T, the tempering of the Gaussian (≥ 1 widens it
+  /// to cover model errors the KF does not know, e.g. accelerometer scale).
+  double innovation_temperature = 100.0;
+  KfPfOutput output = KfPfOutput::WeightedMean;
+
+  PositionFilterParams position; ///< the shared position KF
+
+  double bias_time_s = 1.0; ///< Rules 6-1..6-3: gyro bias from the first rest second
+  /// Keep averaging the bias (and the tilt) while the initial rest lasts beyond
+  /// bias_time_s (Rule 4-1: "averages grow while stationary").
+  bool bias_over_initial_rest = true;
+
+  // Stationary state with the position sensor (Rule 6-4).
+  double still_gyro_max = 0.03;   ///< |ω_axis| limit, rad/s
+  double still_accel_noise = 0.4; ///< |a − mean a| limit per axis, m/s² (about 5σ of the noise)
+  double still_position_error = 0.002; ///< |p − mean p| limit per axis, m
+  double still_time_s = 1.0;           ///< t_stationary
+
+  // Bolt identification (§3) and correction (§4).
+  double manufacturing_uncertainty_m = 0.002; ///< MMU of (5-17)
+  double pep_limit_m = 0.035;     ///< drop a particle farther than this from its bolt (6-21, 6-22)
+  double tape_pep_weight = 20.0;  ///< weight of PEP in TAPE (6-20)
+  double respread_fraction = 0.1; ///< re-spread after a correction at 1/10 of the process noise
+  AccelFasteningParams fastening; ///< Rules 5-4..5-7 (fusion-A's detector)
+};
+
+/// Defaults for N particles: the unknown-start noise schedule interpolated
+/// (log-log) between ×10 over 52 s (5), ×4 over 20 s (20) and ×1.5 over 6 s (80),
+/// clamped outside: the thesis' schedule shortened (measured on BROAD, see
+/// kfpf_params.cpp).
+KfPfParams kfpf_params_for(int particles);
+
+} // namespace fastrack::fusion

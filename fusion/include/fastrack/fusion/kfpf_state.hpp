@@ -1,0 +1,97 @@
+// Everything the KF-PF changes per sample (VQF-style State): the particles as
+// structure-of-arrays, the shared Riccati recursion, the window bookkeeping and
+// the random source. `KfPf::set_state()` can put the filter anywhere.
+#pragma once
+
+#include <fastrack/fusion/fastening_detector.hpp>
+#include <fastrack/fusion/kfpf_position_filter.hpp>
+#include <fastrack/fusion/kfpf_random.hpp>
+#include <fastrack/fusion/types.hpp>
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace fastrack::fusion {
+
+/// N particles, one array per component so the per-sample loops vectorise.
+struct ParticleArrays {
+  std::array<std::vector<double>, 4> q;  ///< unit quaternion w, x, y, z (tool -> fixed)
+  std::array<std::vector<double>, 3> p;  ///< KF position mean per fixed axis
+  std::array<std::vector<double>, 3> v;  ///< KF velocity mean
+  std::array<std::vector<double>, 3> a;  ///< KF acceleration mean
+  std::array<std::vector<double>, 3> pc; ///< calculated (open-loop) position (6-4, 6-5)
+  std::array<std::vector<double>, 3> vc; ///< calculated velocity
+  std::vector<double> ape;               ///< accumulated position error of the window (6-10)
+  std::vector<double> innovation;        ///< Σ‖z − P⁻‖² of the window's position updates
+  std::vector<double> tape;              ///< total accumulated position error (6-20)
+  std::vector<double> weight;
+  std::vector<int> hypothesis; ///< index into KfPfState::hypotheses
+
+  void resize(std::size_t n);
+  std::size_t size() const { return ape.size(); }
+  /// Copies particle `from` of `source` into slot `to`.
+  void copy_from(const ParticleArrays& source, std::size_t from, std::size_t to);
+};
+
+/// One hypothesis of the bolt sequence since the last resolution (§3).
+struct SequenceHypothesis {
+  std::vector<BoltIndex> bolts; ///< bolts fastened under this hypothesis, oldest first
+  BoltIndex current = kNoBolt;  ///< the bolt of the latest fastening
+};
+
+enum class KfPfPhase {
+  Uninitialised, ///< waiting for the bias second (Rules 6-1..6-3)
+  Tracking,
+};
+
+struct KfPfState {
+  KfPfPhase phase = KfPfPhase::Uninitialised;
+  ParticleArrays particles;
+  ParticleArrays scratch;       ///< resampling target, swapped with `particles`
+  std::vector<double> noise;    ///< 3N normal deviates of the current noise step
+  double noise_elapsed_s = 0.0; ///< since the last noise step
+  double tip_spread_m2 = 0.0;   ///< tip spread over the particles at the last window end
+  SharedRiccati riccati;
+  double innovation_variance = 1e-6; ///< S of the latest position update, m²
+  ParticleRandom random;
+
+  TimeNs t_first = 0; ///< first IMU sample
+  TimeNs t_imu = 0;   ///< last IMU sample
+  TimeNs t_kf = 0;    ///< time of the KF means
+  bool have_imu = false;
+  bool have_position = false;
+  Eigen::Vector3d last_position{0, 0, 0};
+  TimeNs t_last_position = 0;
+
+  // Rules 6-1..6-3 and the tilt of the first rest.
+  Eigen::Vector3d gyro_sum{0, 0, 0};
+  Eigen::Vector3d accel_sum{0, 0, 0};
+  long bias_samples = 0;
+  Eigen::Vector3d gyro_bias{0, 0, 0};
+  Eigen::Vector3d previous_gyro{0, 0, 0};
+
+  // Rule 6-4: quiet run since t_quiet, with its running means.
+  TimeNs t_quiet = 0;
+  Eigen::Vector3d quiet_accel_mean{0, 0, 0};
+  long quiet_accel_n = 0;
+  Eigen::Vector3d quiet_position_mean{0, 0, 0};
+  long quiet_position_n = 0;
+  bool stationary = false;
+
+  double window_elapsed_s = 0.0;  ///< moving time in the current window
+  double window_length_s = 1.0;   ///< ΔT_s of the current window
+  double moving_time_s = 0.0;     ///< since initialisation, for the noise schedule
+  std::size_t best = 0;           ///< particle with the highest weight at the last resampling
+  bool orientation_known = false; ///< false until a window or a bolt fixed it (unknown init)
+
+  // Bolt identification (§3).
+  std::vector<SequenceHypothesis> hypotheses; ///< one entry (empty) when unambiguous
+  std::vector<BoltIndex> identified;          ///< resolved sequence so far
+  std::vector<BoltIndex> provisional;         ///< bolts output for fastenings not yet resolved
+  std::vector<BoltIndex> candidates;          ///< gate result of the latest fastening
+  int fastenings = 0;
+  AccelFasteningDetector fastening; ///< Rules 5-4..5-7
+};
+
+} // namespace fastrack::fusion

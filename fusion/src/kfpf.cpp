@@ -1,0 +1,635 @@
+// KF-PF tracker (kfpf.hpp). Equation numbers are the thesis' (algorithms.md §5).
+#include <fastrack/fusion/bolt_identification.hpp>
+#include <fastrack/fusion/kfpf.hpp>
+#include <fastrack/fusion/quaternion.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <utility>
+
+namespace fastrack::fusion {
+
+namespace {
+constexpr double kMaxStep = 0.1; ///< s: a longer gap between samples is a dropout, not motion
+}
+
+void ParticleArrays::resize(std::size_t n) {
+  for (auto* group : {&q}) {
+    for (auto& c : *group) {
+      c.assign(n, 0.0);
+    }
+  }
+  for (auto* group : {&p, &v, &a, &pc, &vc}) {
+    for (auto& c : *group) {
+      c.assign(n, 0.0);
+    }
+  }
+  ape.assign(n, 0.0);
+  innovation.assign(n, 0.0);
+  tape.assign(n, 0.0);
+  weight.assign(n, n > 0 ? 1.0 / static_cast<double>(n) : 0.0);
+  hypothesis.assign(n, 0);
+}
+
+void ParticleArrays::copy_from(const ParticleArrays& s, std::size_t from, std::size_t to) {
+  for (std::size_t c = 0; c < 4; ++c) {
+    q[c][to] = s.q[c][from];
+  }
+  for (std::size_t c = 0; c < 3; ++c) {
+    p[c][to] = s.p[c][from];
+    v[c][to] = s.v[c][from];
+    a[c][to] = s.a[c][from];
+    pc[c][to] = s.pc[c][from];
+    vc[c][to] = s.vc[c][from];
+  }
+  ape[to] = s.ape[from];
+  innovation[to] = s.innovation[from];
+  tape[to] = s.tape[from];
+  weight[to] = s.weight[from];
+  hypothesis[to] = s.hypothesis[from];
+}
+
+KfPf::KfPf(const StationModel& station, const KfPfParams& params, std::uint64_t seed)
+    : station_(station)
+    , params_(params)
+    , seed_(seed) {
+  if (params_.particles < 1) {
+    throw std::invalid_argument("kfpf: particles must be at least 1");
+  }
+  if (params_.window_s <= 0.0 || params_.first_window_unknown_s <= 0.0) {
+    throw std::invalid_argument("kfpf: window lengths must be positive");
+  }
+  reset(TrackerInit{});
+}
+
+Eigen::Quaterniond KfPf::particle(std::size_t i) const {
+  const auto& q = st_.particles.q;
+  return {q[0][i], q[1][i], q[2][i], q[3][i]};
+}
+
+void KfPf::reset(const TrackerInit& init) {
+  init_ = init;
+  if (init_.mode == InitMode::Holder) {
+    if (!station_.holder) {
+      throw std::invalid_argument("kfpf: --init holder needs a [tool] holder in the station");
+    }
+    init_.orientation = station_.holder->orientation;
+    init_.position = station_.holder->tip - station_.holder->orientation * station_.tip_offset;
+  }
+  const auto n = static_cast<std::size_t>(params_.particles);
+  st_ = KfPfState();
+  st_.particles.resize(n);
+  st_.scratch.resize(n);
+  st_.noise.assign(3 * n, 0.0);
+  st_.riccati.set_params(params_.position);
+  st_.random.seed_with(seed_);
+  st_.fastening = AccelFasteningDetector(params_.fastening);
+  st_.hypotheses.assign(1, SequenceHypothesis{});
+  st_.hypotheses.reserve(n + 1);
+  st_.identified.reserve(station_.bolts.size() + 64);
+  events_.clear();
+  events_.reserve(16);
+  out_ = TrackState{};
+  out_.orientation = init_.orientation;
+  out_.hypotheses.reserve(n + 1);
+}
+
+void KfPf::set_seed(std::uint64_t seed) {
+  seed_ = seed;
+  st_.random.seed_with(seed);
+}
+
+double KfPf::noise_scale() const {
+  if (init_.mode != InitMode::Unknown || params_.unknown_noise_settle_s <= 0.0) {
+    return 1.0;
+  }
+  // Thesis §6.4.1: high initial noise decreasing monotonically to its final value.
+  const double left = std::max(0.0, 1.0 - st_.moving_time_s / params_.unknown_noise_settle_s);
+  return 1.0 + (params_.unknown_noise_gain - 1.0) * left;
+}
+
+void KfPf::draw_particles(const Eigen::Quaterniond& centre, double sigma, bool spread_yaw,
+                          const Eigen::Vector3d& mean_force) {
+  auto& ps = st_.particles;
+  const std::size_t n = ps.size();
+  const double offset = spread_yaw ? 2.0 * std::numbers::pi * st_.random.uniform() : 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Quaterniond q = centre;
+    if (spread_yaw) {
+      // (6-19) yaw 360°/N apart about the tilt from the first rest.
+      const double yaw =
+          offset + 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
+      q = tilt_and_yaw(mean_force, yaw);
+    } else if (sigma > 0.0) {
+      const Eigen::Vector3d r(st_.random.normal(), st_.random.normal(), st_.random.normal());
+      q = (centre * rotation_vector_to_quaternion(sigma * r)).normalized();
+    }
+    ps.q[0][i] = q.w();
+    ps.q[1][i] = q.x();
+    ps.q[2][i] = q.y();
+    ps.q[3][i] = q.z();
+  }
+}
+
+void KfPf::finish_initialisation() {
+  const double count = static_cast<double>(std::max(1L, st_.bias_samples));
+  // Rule 6-2: bias = mean rate of the rest.
+  st_.gyro_bias = st_.gyro_sum / count;
+  const Eigen::Vector3d mean_force = st_.accel_sum / count;
+  const bool unknown = init_.mode == InitMode::Unknown;
+  draw_particles(init_.orientation, unknown ? 0.0 : params_.known_init_sigma, unknown, mean_force);
+  auto& ps = st_.particles;
+  Eigen::Vector3d p0 = init_.position.value_or(Eigen::Vector3d::Zero());
+  if (st_.have_position) {
+    p0 = st_.last_position;
+  }
+  for (std::size_t c = 0; c < 3; ++c) {
+    std::fill(ps.p[c].begin(), ps.p[c].end(), p0[static_cast<Eigen::Index>(c)]);
+    std::fill(ps.pc[c].begin(), ps.pc[c].end(), p0[static_cast<Eigen::Index>(c)]);
+    std::fill(ps.v[c].begin(), ps.v[c].end(), 0.0);
+    std::fill(ps.vc[c].begin(), ps.vc[c].end(), 0.0);
+    std::fill(ps.a[c].begin(), ps.a[c].end(), 0.0);
+  }
+  st_.riccati.reset();
+  st_.t_kf = st_.t_imu;
+  st_.window_elapsed_s = 0.0;
+  st_.window_length_s = unknown ? params_.first_window_unknown_s : params_.window_s;
+  st_.orientation_known = !unknown;
+  st_.best = 0;
+  st_.phase = KfPfPhase::Tracking;
+}
+
+void KfPf::detect_stationary_imu(const Eigen::Vector3d& omega, const Eigen::Vector3d& force,
+                                 TimeNs t) {
+  // Rule 6-4 (IMU part): every axis rate below the gyro's max error and the
+  // acceleration within the noise of its running mean since the quiet run began.
+  const bool rate_quiet = omega.cwiseAbs().maxCoeff() <= params_.still_gyro_max;
+  bool accel_quiet = true;
+  if (st_.quiet_accel_n > 0) {
+    accel_quiet = (force - st_.quiet_accel_mean).cwiseAbs().maxCoeff() < params_.still_accel_noise;
+  }
+  if (!rate_quiet || !accel_quiet) {
+    st_.t_quiet = t;
+    st_.quiet_accel_n = 0;
+    st_.quiet_position_n = 0;
+  }
+  ++st_.quiet_accel_n;
+  st_.quiet_accel_mean += (force - st_.quiet_accel_mean) / static_cast<double>(st_.quiet_accel_n);
+  st_.stationary = seconds(t - st_.t_quiet) >= params_.still_time_s;
+}
+
+void KfPf::predict_means(double dt) {
+  if (dt <= 0.0) {
+    return;
+  }
+  auto& ps = st_.particles;
+  const std::size_t n = ps.size();
+  const double h = 0.5 * dt * dt;
+  for (std::size_t c = 0; c < 3; ++c) {
+    double* p = ps.p[c].data();
+    double* v = ps.v[c].data();
+    const double* a = ps.a[c].data();
+    for (std::size_t i = 0; i < n; ++i) {
+      p[i] += v[i] * dt + a[i] * h;
+      v[i] += a[i] * dt;
+    }
+  }
+}
+
+void KfPf::step_particles(const Eigen::Vector3d& omega, const Eigen::Vector3d& force, double dt,
+                          TimeNs t) {
+  auto& ps = st_.particles;
+  const std::size_t n = ps.size();
+  const bool still = st_.stationary;
+  // The shared Riccati step: one covariance and gain for every particle and axis.
+  const double kf_dt = std::clamp(seconds(t - st_.t_kf), 0.0, kMaxStep);
+  st_.riccati.predict(kf_dt);
+  const PositionGain k = st_.riccati.update_acceleration();
+  st_.t_kf = std::max(st_.t_kf, t);
+
+  if (!still) {
+    apply_process_noise(dt);
+  }
+
+  double* qw = ps.q[0].data();
+  double* qx = ps.q[1].data();
+  double* qy = ps.q[2].data();
+  double* qz = ps.q[3].data();
+  double* px = ps.p[0].data();
+  double* py = ps.p[1].data();
+  double* pz = ps.p[2].data();
+  double* vx = ps.v[0].data();
+  double* vy = ps.v[1].data();
+  double* vz = ps.v[2].data();
+  double* ax = ps.a[0].data();
+  double* ay = ps.a[1].data();
+  double* az = ps.a[2].data();
+  double* cpx = ps.pc[0].data();
+  double* cpy = ps.pc[1].data();
+  double* cpz = ps.pc[2].data();
+  double* cvx = ps.vc[0].data();
+  double* cvy = ps.vc[1].data();
+  double* cvz = ps.vc[2].data();
+  double* ape = ps.ape.data();
+  // q ⊗ exp(½ω dt) is the same quaternion for every particle (the noise is applied
+  // apart): series to fourth order in the half angle.
+  const double rx = omega.x() * 0.5 * dt;
+  const double ry = omega.y() * 0.5 * dt;
+  const double rz = omega.z() * 0.5 * dt;
+  const double r2 = rx * rx + ry * ry + rz * rz;
+  const double cw = 1.0 - r2 * (0.5 - r2 / 24.0);
+  const double sv = 1.0 - r2 * (1.0 / 6.0 - r2 / 120.0);
+  const double dx = rx * sv;
+  const double dy = ry * sv;
+  const double dz = rz * sv;
+  const double kh = 0.5 * kf_dt * kf_dt;
+  const double ch = 0.5 * dt * dt;
+  const double k0 = k[0];
+  const double k1 = k[1];
+  const double k2 = k[2];
+  const double fx = force.x();
+  const double fy = force.y();
+  const double fz = force.z();
+  const double g = station_.gravity;
+  for (std::size_t i = 0; i < n; ++i) {
+    // q ⊗ dq, then normalised.
+    double w = qw[i] * cw - qx[i] * dx - qy[i] * dy - qz[i] * dz;
+    double x = qw[i] * dx + qx[i] * cw + qy[i] * dz - qz[i] * dy;
+    double y = qw[i] * dy - qx[i] * dz + qy[i] * cw + qz[i] * dx;
+    double z = qw[i] * dz + qx[i] * dy - qy[i] * dx + qz[i] * cw;
+    const double inv = 1.0 / std::sqrt(w * w + x * x + y * y + z * z);
+    w *= inv;
+    x *= inv;
+    y *= inv;
+    z *= inv;
+    qw[i] = w;
+    qx[i] = x;
+    qy[i] = y;
+    qz[i] = z;
+    // C^i·a − g (6-4): v' = v + 2w(u×v) + 2u×(u×v).
+    const double tx = 2.0 * (y * fz - z * fy);
+    const double ty = 2.0 * (z * fx - x * fz);
+    const double tz = 2.0 * (x * fy - y * fx);
+    const double ex = fx + w * tx + (y * tz - z * ty);
+    const double ey = fy + w * ty + (z * tx - x * tz);
+    const double ez = fz + w * tz + (x * ty - y * tx) - g;
+    // The particle's position KF: predict, then the acceleration measurement.
+    px[i] += vx[i] * kf_dt + ax[i] * kh;
+    py[i] += vy[i] * kf_dt + ay[i] * kh;
+    pz[i] += vz[i] * kf_dt + az[i] * kh;
+    vx[i] += ax[i] * kf_dt;
+    vy[i] += ay[i] * kf_dt;
+    vz[i] += az[i] * kf_dt;
+    const double ix = ex - ax[i];
+    const double iy = ey - ay[i];
+    const double iz = ez - az[i];
+    px[i] += k0 * ix;
+    py[i] += k0 * iy;
+    pz[i] += k0 * iz;
+    vx[i] += k1 * ix;
+    vy[i] += k1 * iy;
+    vz[i] += k1 * iz;
+    ax[i] += k2 * ix;
+    ay[i] += k2 * iy;
+    az[i] += k2 * iz;
+    // The calculated track integrates the same force open-loop (6-4, 6-5)...
+    cpx[i] += cvx[i] * dt + ex * ch;
+    cpy[i] += cvy[i] * dt + ey * ch;
+    cpz[i] += cvz[i] * dt + ez * ch;
+    cvx[i] += ex * dt;
+    cvy[i] += ey * dt;
+    cvz[i] += ez * dt;
+    // ...and (6-10) accumulates its distance from the KF track.
+    const double ddx = cpx[i] - px[i];
+    const double ddy = cpy[i] - py[i];
+    const double ddz = cpz[i] - pz[i];
+    ape[i] += std::sqrt(ddx * ddx + ddy * ddy + ddz * ddz);
+  }
+  if (still) {
+    // The window is extended while stationary (Rule 6-4): nothing is compared,
+    // and the calculated track restarts from the KF when motion resumes.
+    for (std::size_t c = 0; c < 3; ++c) {
+      std::copy(ps.p[c].begin(), ps.p[c].end(), ps.pc[c].begin());
+      std::copy(ps.v[c].begin(), ps.v[c].end(), ps.vc[c].begin());
+    }
+  }
+}
+
+double KfPf::tip_spread() const {
+  // Mean squared distance of the particles' tips from their mean: the part of the
+  // tip uncertainty the orientation spread makes (measured before resampling, when
+  // the window has spread the particles most).
+  const auto& ps = st_.particles;
+  const std::size_t n = ps.size();
+  const Eigen::Vector3d& l = station_.tip_offset;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double sum_sq = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Quaterniond qi(ps.q[0][i], ps.q[1][i], ps.q[2][i], ps.q[3][i]);
+    const Eigen::Vector3d tip = Eigen::Vector3d(ps.p[0][i], ps.p[1][i], ps.p[2][i]) + qi * l;
+    sum += tip;
+    sum_sq += tip.squaredNorm();
+  }
+  const double count = static_cast<double>(n);
+  return std::max(0.0, sum_sq / count - (sum / count).squaredNorm());
+}
+
+void KfPf::apply_process_noise(double dt) {
+  // Process noise on ω (§5 choice): a zero-mean Gaussian rate of σ = noise/√Δt per
+  // axis over Δt is a rotation of σ·√Δt. It is drawn once per noise period rather
+  // than per IMU sample: the same random walk, a third of the normal deviates at
+  // 285 Hz, and the particle loop stays free of them.
+  st_.noise_elapsed_s += dt;
+  if (st_.noise_elapsed_s < params_.noise_period_s) {
+    return;
+  }
+  const double sigma = noise_scale() * params_.orientation_noise * std::sqrt(st_.noise_elapsed_s);
+  st_.noise_elapsed_s = 0.0;
+  auto& ps = st_.particles;
+  const std::size_t n = ps.size();
+  double* noise = st_.noise.data();
+  for (std::size_t j = 0; j < 3 * n; ++j) {
+    noise[j] = 0.5 * sigma * st_.random.normal();
+  }
+  double* qw = ps.q[0].data();
+  double* qx = ps.q[1].data();
+  double* qy = ps.q[2].data();
+  double* qz = ps.q[3].data();
+  for (std::size_t i = 0; i < n; ++i) {
+    // q ⊗ [1, r/2] (r the small rotation), normalised.
+    const double dx = noise[3 * i];
+    const double dy = noise[3 * i + 1];
+    const double dz = noise[3 * i + 2];
+    double w = qw[i] - qx[i] * dx - qy[i] * dy - qz[i] * dz;
+    double x = qw[i] * dx + qx[i] + qy[i] * dz - qz[i] * dy;
+    double y = qw[i] * dy - qx[i] * dz + qy[i] + qz[i] * dx;
+    double z = qw[i] * dz + qx[i] * dy - qy[i] * dx + qz[i];
+    const double inv = 1.0 / std::sqrt(w * w + x * x + y * y + z * z);
+    qw[i] = w * inv;
+    qx[i] = x * inv;
+    qy[i] = y * inv;
+    qz[i] = z * inv;
+  }
+}
+
+void KfPf::end_window() {
+  auto& ps = st_.particles;
+  auto& next = st_.scratch;
+  const std::size_t n = ps.size();
+  st_.tip_spread_m2 = tip_spread();
+  std::size_t new_best = 0;
+  double best_pool_tape = 0.0;
+  bool have_best = false;
+  // Each hypothesis resamples within its own pool (§3); pools are contiguous.
+  std::size_t begin = 0;
+  while (begin < n) {
+    std::size_t end = begin + 1;
+    while (end < n && ps.hypothesis[end] == ps.hypothesis[begin]) {
+      ++end;
+    }
+    const auto count = static_cast<double>(end - begin);
+    double min_ape = ps.ape[begin];
+    double sum_ape = 0.0;
+    std::size_t argmin = begin;
+    for (std::size_t i = begin; i < end; ++i) {
+      sum_ape += ps.ape[i];
+      if (ps.ape[i] < min_ape) {
+        min_ape = ps.ape[i];
+        argmin = i;
+      }
+    }
+    double total = 0.0;
+    if (params_.likelihood == KfPfLikelihood::Innovation) {
+      double min_nis = ps.innovation[begin];
+      for (std::size_t i = begin; i < end; ++i) {
+        if (ps.innovation[i] < min_nis) {
+          min_nis = ps.innovation[i];
+          argmin = i;
+        }
+      }
+      const double scale = 1.0 / (2.0 * st_.innovation_variance * params_.innovation_temperature);
+      for (std::size_t i = begin; i < end; ++i) {
+        ps.weight[i] = std::exp(-(ps.innovation[i] - min_nis) * scale);
+        total += ps.weight[i];
+      }
+    } else {
+      // (6-15): σ from the spread of APE, (mean − min)/3.
+      const double sigma =
+          std::max((sum_ape / count - min_ape) / 3.0, params_.likelihood_sigma_floor_m);
+      for (std::size_t i = begin; i < end; ++i) {
+        const double d = ps.ape[i] - min_ape;
+        ps.weight[i] = sigma > 0.0 ? std::exp(-d * d / (2.0 * sigma * sigma)) : 1.0;
+        total += ps.weight[i];
+      }
+    }
+    // Systematic resampling within [begin, end).
+    const double step = total / count;
+    double u = st_.random.uniform() * step;
+    double cumulative = ps.weight[begin];
+    std::size_t from = begin;
+    bool best_copied = false;
+    double tape_sum = 0.0;
+    for (std::size_t j = begin; j < end; ++j) {
+      while (cumulative < u && from + 1 < end) {
+        ++from;
+        cumulative += ps.weight[from];
+      }
+      next.copy_from(ps, from, j);
+      if (from == argmin && !best_copied) {
+        best_copied = true;
+        const double pool_tape = ps.tape[argmin];
+        if (!have_best || pool_tape < best_pool_tape) {
+          have_best = true;
+          best_pool_tape = pool_tape;
+          new_best = j;
+        }
+      }
+      tape_sum += ps.tape[from];
+      u += step;
+    }
+    (void)tape_sum;
+    begin = end;
+  }
+  std::swap(st_.particles, st_.scratch);
+  auto& fresh = st_.particles;
+  const double w0 = 1.0 / static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double norm = std::sqrt(fresh.q[0][i] * fresh.q[0][i] + fresh.q[1][i] * fresh.q[1][i] +
+                                  fresh.q[2][i] * fresh.q[2][i] + fresh.q[3][i] * fresh.q[3][i]);
+    for (auto& c : fresh.q) {
+      c[i] /= norm;
+    }
+    // (6-20): the window's APE joins the total, then the window restarts.
+    fresh.tape[i] += fresh.ape[i];
+    fresh.ape[i] = 0.0;
+    fresh.innovation[i] = 0.0;
+    fresh.weight[i] = w0;
+  }
+  for (std::size_t c = 0; c < 3; ++c) {
+    std::copy(fresh.p[c].begin(), fresh.p[c].end(), fresh.pc[c].begin());
+    std::copy(fresh.v[c].begin(), fresh.v[c].end(), fresh.vc[c].begin());
+  }
+  st_.best = new_best;
+  st_.window_elapsed_s = 0.0;
+  st_.window_length_s = params_.window_s;
+  st_.orientation_known = true;
+}
+
+void KfPf::update_imu(const ImuSample& sample) {
+  const Eigen::Vector3d gyro = station_.imu_to_tool * sample.gyro;
+  Eigen::Vector3d force = station_.imu_to_tool * sample.accel;
+  double dt = 0.0;
+  if (!st_.have_imu) {
+    st_.t_first = sample.t;
+    st_.t_quiet = sample.t;
+    st_.t_kf = sample.t;
+  } else {
+    dt = std::clamp(seconds(sample.t - st_.t_imu), 0.0, kMaxStep);
+  }
+  st_.have_imu = true;
+  st_.t_imu = sample.t;
+  const bool was_quiet_from_start = st_.t_quiet == st_.t_first;
+  detect_stationary_imu(gyro - st_.gyro_bias, force, sample.t);
+  st_.fastening.update(sample.t, force);
+  const bool fastening_now = st_.fastening.onset();
+
+  if (st_.phase == KfPfPhase::Uninitialised) {
+    const bool bias_time = seconds(sample.t - st_.t_first) < params_.bias_time_s;
+    const bool rest_goes_on =
+        params_.bias_over_initial_rest && was_quiet_from_start && st_.t_quiet == st_.t_first;
+    if (bias_time || rest_goes_on) {
+      // Rule 6-1: sum the rates, output ω = 0.
+      st_.gyro_sum += gyro;
+      st_.accel_sum += force;
+      ++st_.bias_samples;
+      publish(sample.t);
+      return;
+    }
+    finish_initialisation();
+  }
+
+  Eigen::Vector3d omega = gyro - st_.gyro_bias; // Rule 6-3
+  if (station_.lever_arm.squaredNorm() > 0.0 && dt > 0.0) {
+    // The IMU sits at r from the tracked point: remove the centripetal and
+    // tangential terms so the force is the tracked point's.
+    const Eigen::Vector3d& r = station_.lever_arm;
+    const Eigen::Vector3d alpha = (omega - st_.previous_gyro) / dt;
+    force -= omega.cross(omega.cross(r)) + alpha.cross(r);
+  }
+  st_.previous_gyro = omega;
+  if (st_.stationary) {
+    omega.setZero(); // Rule 6-4
+  }
+  step_particles(omega, force, dt, sample.t);
+  if (!st_.stationary) {
+    st_.window_elapsed_s += dt;
+    st_.moving_time_s += dt;
+  }
+  if (st_.window_elapsed_s >= st_.window_length_s) {
+    end_window();
+  }
+  if (fastening_now && st_.have_position) {
+    identify_fastened_bolt(st_, station_, params_, sample.t, events_);
+  }
+  publish(sample.t);
+}
+
+void KfPf::update_position(const PositionSample& sample) {
+  if (!sample.valid) {
+    return;
+  }
+  // Rule 6-4 (position part): still within the sensor's error of its mean.
+  if (st_.quiet_position_n > 0 &&
+      (sample.p - st_.quiet_position_mean).cwiseAbs().maxCoeff() >= params_.still_position_error) {
+    st_.t_quiet = sample.t;
+    st_.quiet_accel_n = 0;
+    st_.quiet_position_n = 0;
+    st_.stationary = false;
+  }
+  ++st_.quiet_position_n;
+  st_.quiet_position_mean +=
+      (sample.p - st_.quiet_position_mean) / static_cast<double>(st_.quiet_position_n);
+  st_.have_position = true;
+  st_.last_position = sample.p;
+  st_.t_last_position = sample.t;
+  if (st_.phase != KfPfPhase::Tracking) {
+    return;
+  }
+  const double dt = std::clamp(seconds(sample.t - st_.t_kf), 0.0, kMaxStep);
+  st_.riccati.predict(dt);
+  predict_means(dt);
+  st_.t_kf = std::max(st_.t_kf, sample.t);
+  st_.innovation_variance = st_.riccati.covariance()(0, 0) +
+                            params_.position.position_noise_m * params_.position.position_noise_m;
+  const PositionGain k = st_.riccati.update_position();
+  auto& ps = st_.particles;
+  const std::size_t n = ps.size();
+  const bool moving = !st_.stationary;
+  for (std::size_t c = 0; c < 3; ++c) {
+    const double z = sample.p[static_cast<Eigen::Index>(c)];
+    double* p = ps.p[c].data();
+    double* v = ps.v[c].data();
+    double* a = ps.a[c].data();
+    double* innovation = ps.innovation.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = z - p[i];
+      if (moving) {
+        innovation[i] += e * e;
+      }
+      p[i] += k[0] * e;
+      v[i] += k[1] * e;
+      a[i] += k[2] * e;
+    }
+  }
+}
+
+void KfPf::publish(TimeNs t) {
+  out_.t = t;
+  out_.stationary = st_.stationary;
+  out_.fastening = st_.fastening.fastening();
+  if (st_.phase != KfPfPhase::Tracking) {
+    out_.valid = false;
+    if (st_.have_position) {
+      out_.position = st_.last_position;
+      out_.tip = out_.position + out_.orientation * station_.tip_offset;
+    }
+    return;
+  }
+  const auto& ps = st_.particles;
+  const std::size_t n = ps.size();
+  const std::size_t b = st_.best;
+  Eigen::Quaterniond q(ps.q[0][b], ps.q[1][b], ps.q[2][b], ps.q[3][b]);
+  Eigen::Vector3d p(ps.p[0][b], ps.p[1][b], ps.p[2][b]);
+  if (params_.output == KfPfOutput::WeightedMean) {
+    // Sign-aligned weighted sum: a good mean for particles this concentrated.
+    Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+    Eigen::Vector3d psum = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dot =
+          ps.q[0][i] * q.w() + ps.q[1][i] * q.x() + ps.q[2][i] * q.y() + ps.q[3][i] * q.z();
+      const double w = (dot < 0.0 ? -1.0 : 1.0) * ps.weight[i];
+      sum += w * Eigen::Vector4d(ps.q[0][i], ps.q[1][i], ps.q[2][i], ps.q[3][i]);
+      psum += ps.weight[i] * Eigen::Vector3d(ps.p[0][i], ps.p[1][i], ps.p[2][i]);
+    }
+    q = Eigen::Quaterniond(sum[0], sum[1], sum[2], sum[3]).normalized();
+    p = psum;
+  }
+  out_.orientation = q;
+  out_.position = p;
+  out_.tip = p + q * station_.tip_offset;
+  out_.tool_axis = q * Eigen::Vector3d::UnitZ();
+  out_.valid = st_.orientation_known;
+  out_.tip_sigma = std::sqrt(st_.tip_spread_m2 + st_.riccati.covariance()(0, 0));
+  describe_hypotheses(st_, station_, out_);
+}
+
+void KfPf::take_events(std::vector<BoltEvent>& out) {
+  for (auto& e : events_) {
+    out.push_back(std::move(e));
+  }
+  events_.clear();
+}
+
+} // namespace fastrack::fusion

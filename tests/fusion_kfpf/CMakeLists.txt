@@ -1,0 +1,7 @@
+fastrack_test(fusion_kfpf_tests
+  SOURCES quaternion_test.cpp kfpf_test.cpp bolt_identification_test.cpp
+  LIBS fastrack_fusion)
+# Its own executable: it replaces the global operator new to count allocations.
+fastrack_test(fusion_kfpf_allocation_test
+  SOURCES kfpf_allocation_test.cpp
+  LIBS fastrack_fusion)

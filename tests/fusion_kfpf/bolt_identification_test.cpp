@@ -1,0 +1,171 @@
+// Bolt identification in the KF-PF (§3, §4): the gate, the per-particle
+// choice, the multi-hypothesis split over close candidates and its deferred
+// resolution, and the orientation correction at a bolt.
+#include <fastrack/fusion/bolt_identification.hpp>
+#include <fastrack/fusion/kfpf.hpp>
+#include <fastrack/fusion/quaternion.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace fastrack::fusion {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+const Eigen::Vector3d kTip(0.165, 0.0, 0.0);
+
+Eigen::Quaterniond yaw(double a) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()));
+}
+
+/// Rest at P1 with a rundown, a 3 s move to P2 while turning, rest, a rundown.
+struct TwoBoltTask {
+  Eigen::Vector3d p1{0.0, 0.0, 0.8};
+  Eigen::Vector3d p2{0.45, 0.25, 0.85};
+  double yaw1 = 0.3;
+  double yaw2 = 0.6;
+  double move_start = 3.0;
+  double move_end = 6.0;
+  double gravity = 9.81;
+
+  double s(double t) const {
+    const double x = std::clamp((t - move_start) / (move_end - move_start), 0.0, 1.0);
+    return x * x * x * (10.0 + x * (-15.0 + 6.0 * x)); // C² ramp
+  }
+  Eigen::Vector3d position(double t) const { return p1 + s(t) * (p2 - p1); }
+  Eigen::Quaterniond orientation(double t) const { return yaw(yaw1 + s(t) * (yaw2 - yaw1)); }
+  Eigen::Vector3d bolt1() const { return p1 + orientation(0.0) * kTip; }
+  Eigen::Vector3d bolt4() const { return p2 + orientation(move_end) * kTip; }
+  bool rundown(double t) const { return (t > 2.0 && t < 2.4) || (t > 6.6 && t < 7.0); }
+};
+
+StationModel two_bolt_station(const TwoBoltTask& task, double second_angle) {
+  StationModel st;
+  st.gravity = task.gravity;
+  st.tip_offset = kTip;
+  st.position_max_error = 0.007;
+  auto bolt = [&](const char* id, const Eigen::Vector3d& p) {
+    BoltModel b;
+    b.id = id;
+    b.position = p;
+    b.axis = {0, 0, 1};
+    st.bolts.push_back(b);
+  };
+  bolt("B1", task.bolt1());
+  // Also on the circle the gate allows around P1, `second_angle` away from B1.
+  bolt("B2", task.p1 + yaw(task.yaw1 + second_angle) * kTip);
+  bolt("B3", {1.5, -1.0, 0.8});
+  bolt("B4", task.bolt4());
+  return st;
+}
+
+void run_task(KfPf& tracker, const TwoBoltTask& task, std::vector<BoltEvent>& events) {
+  std::mt19937 rng(4);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double dt = 1.0 / 200.0;
+  double next_position = 0.01;
+  for (int k = 1; k * dt <= 8.0; ++k) {
+    const double t = k * dt;
+    while (next_position <= t + 1e-12) {
+      PositionSample p;
+      p.t = from_seconds(next_position);
+      p.p = task.position(next_position) + 0.0005 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+      tracker.update_position(p);
+      next_position += 0.01;
+    }
+    const double h = 1e-3;
+    const Eigen::Vector3d acc =
+        (task.position(t + h) - 2.0 * task.position(t) + task.position(t - h)) / (h * h);
+    const Eigen::Quaterniond q = task.orientation(t);
+    ImuSample s;
+    s.t = from_seconds(t);
+    s.accel = q.conjugate() * (acc + Eigen::Vector3d(0, 0, task.gravity)) +
+              0.02 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    if (task.rundown(t)) {
+      // The rundown's vibration: 50 Hz along the bit, peaks above 20 m/s² (Rules 5-4..5-7).
+      s.accel.z() += 15.0 * std::sin(2.0 * std::numbers::pi * 50.0 * t + 0.3);
+    }
+    const Eigen::Quaterniond d =
+        task.orientation(t - 0.5 * dt - 1e-5).conjugate() * task.orientation(t - 0.5 * dt + 1e-5);
+    const Eigen::AngleAxisd aa(d);
+    s.gyro = aa.axis() * aa.angle() / 2e-5 + 0.001 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    tracker.update_imu(s);
+    tracker.take_events(events);
+  }
+}
+
+TEST(BoltGate, CandidatesAreTheBoltsAtTipDistanceFromTheTrackedPoint) {
+  const TwoBoltTask task;
+  const StationModel st = two_bolt_station(task, 14.0 * kDeg);
+  EXPECT_NEAR(position_sensor_error(task.p1, st.bolts[0].position, kTip), 0.0, 1e-12);
+  std::vector<BoltIndex> candidates;
+  gate_candidates(task.p1 + Eigen::Vector3d(0.003, 0, 0), st, 0.009, candidates);
+  EXPECT_EQ(candidates, (std::vector<BoltIndex>{0, 1}));
+  gate_candidates(task.p2, st, 0.009, candidates);
+  EXPECT_EQ(candidates, (std::vector<BoltIndex>{3}));
+}
+
+TEST(KfPfBolts, SplitsOverCloseCandidatesAndResolvesAtTheNextBolt) {
+  const TwoBoltTask task;
+  // B1 and B2 are 41 mm apart (the thesis' 40 mm) and both pass the gate at P1.
+  const StationModel st = two_bolt_station(task, 14.3 * kDeg);
+  ASSERT_NEAR((st.bolts[0].position - st.bolts[1].position).norm(), 0.041, 0.001);
+  KfPf tracker(st, kfpf_params_for(20), 9);
+  TrackerInit init;
+  init.mode = InitMode::Unknown; // heading unknown: the particles disagree at B1
+  tracker.reset(init);
+  std::vector<BoltEvent> events;
+  run_task(tracker, task, events);
+
+  ASSERT_GE(events.size(), 2U);
+  const BoltEvent& first = events.front();
+  EXPECT_EQ(first.fastening_index, 0);
+  EXPECT_TRUE(first.provisional);
+  EXPECT_EQ(first.candidates.size(), 2U);
+  const BoltEvent& second = events.back();
+  EXPECT_EQ(second.fastening_index, 1);
+  EXPECT_EQ(second.bolt, 3);
+  EXPECT_FALSE(second.provisional);
+  // Deferred resolution: B1 was right; if B2 was output first, a revision says so.
+  if (first.bolt != 0) {
+    bool revised = false;
+    for (const auto& e : events) {
+      revised = revised || (e.revision && e.fastening_index == 0 && e.bolt == 0);
+    }
+    EXPECT_TRUE(revised);
+  }
+  EXPECT_EQ(tracker.identified_sequence(), (std::vector<BoltIndex>{0, 3}));
+  // After the resolution every particle is back in one pool, at the true pose.
+  EXPECT_EQ(tracker.filter_state().hypotheses.size(), 1U);
+  EXPECT_LT(tracker.state().orientation.angularDistance(task.orientation(8.0)), 1.0 * kDeg);
+  ASSERT_EQ(tracker.state().hypotheses.size(), 1U);
+  EXPECT_EQ(tracker.state().hypotheses[0].sequence, (std::vector<BoltIndex>{0, 3}));
+}
+
+TEST(KfPfBolts, OneCandidateFixesTheHeading) {
+  const TwoBoltTask task;
+  // B2 far round the circle: outside every particle's PEP limit, and not the nearest.
+  StationModel st = two_bolt_station(task, 120.0 * kDeg);
+  KfPf tracker(st, kfpf_params_for(20), 2);
+  TrackerInit init;
+  init.mode = InitMode::Known;
+  init.orientation = yaw(task.yaw1 + 6.0 * kDeg); // a 6° heading error to start with
+  tracker.reset(init);
+  std::vector<BoltEvent> events;
+  run_task(tracker, task, events);
+  ASSERT_EQ(events.size(), 2U);
+  EXPECT_EQ(events[0].bolt, 0);
+  EXPECT_FALSE(events[0].provisional);
+  EXPECT_EQ(events[1].bolt, 3);
+  EXPECT_EQ(tracker.identified_sequence(), (std::vector<BoltIndex>{0, 3}));
+  // §4: at the bolt the orientation is set from the geometry, the 6° are gone.
+  EXPECT_LT(tracker.state().orientation.angularDistance(task.orientation(8.0)), 1.0 * kDeg);
+  EXPECT_LT((tracker.state().tip - task.bolt4()).norm(), 0.005);
+}
+
+} // namespace
+} // namespace fastrack::fusion

@@ -1,0 +1,81 @@
+// No heap allocation per sample (architecture.md, "Performance shape"): a
+// counting global operator new over many update calls of a running KF-PF.
+#include "synthetic_motion.hpp"
+
+#include <fastrack/fusion/kfpf.hpp>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) {
+    return p;
+  }
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace fastrack::fusion {
+namespace {
+
+TEST(KfPfAllocation, NoAllocationPerSample) {
+  test::SyntheticMotion m;
+  m.rest_s = 1.5;
+  const auto samples = test::make_samples(m, 12.0);
+  StationModel station;
+  station.gravity = m.gravity;
+  // Bolts present (hypotheses are described every sample), none reached.
+  BoltModel far;
+  far.id = "B1";
+  far.position = {5.0, 5.0, 0.0};
+  station.bolts.push_back(far);
+  station.sequence = {0};
+  for (int n : {20, 80}) {
+    KfPf tracker(station, kfpf_params_for(n), 2);
+    TrackerInit init;
+    init.mode = InitMode::Known;
+    init.orientation = m.orientation(0.0);
+    tracker.reset(init);
+    std::size_t j = 0;
+    std::size_t i = 0;
+    auto feed = [&](std::size_t until) {
+      for (; i < until; ++i) {
+        while (j < samples.positions.size() && samples.positions[j].t <= samples.imu[i].t) {
+          tracker.update_position(samples.positions[j++]);
+        }
+        tracker.update_imu(samples.imu[i]);
+      }
+    };
+    feed(samples.imu.size() / 3); // through the rest and into the motion
+    const long before = g_allocations.load();
+    feed(samples.imu.size()); // thousands of samples, dozens of windows
+    EXPECT_EQ(g_allocations.load() - before, 0) << n << " particles";
+    EXPECT_TRUE(tracker.state().valid);
+    EXPECT_FALSE(tracker.state().stationary);
+  }
+}
+
+} // namespace
+} // namespace fastrack::fusion

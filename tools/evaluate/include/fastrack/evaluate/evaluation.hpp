@@ -1,0 +1,73 @@
+// One tracker over one session folder (wire.md §4), scored against truth.csv
+// when the session has one (architecture.md, "Recording, replay, simulation").
+#pragma once
+
+#include <fastrack/evaluate/orientation_score.hpp>
+#include <fastrack/fusion/tracker.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fastrack::evaluate {
+
+/// `--init`: holder pose, first valid truth orientation, or unknown (tilt from gravity).
+enum class InitChoice { Holder, Truth, Unknown };
+
+struct EvaluationOptions {
+  std::string tracker = "kfpf";
+  int particles = 20;
+  InitChoice init = InitChoice::Truth;
+  std::uint64_t seed = 1;
+  std::optional<std::filesystem::path> trace; ///< per-sample CSV, if wanted
+  double settle_s = 10.0;                     ///< the "after the first N s of motion" figure
+};
+
+struct TipAtBolt {
+  std::string bolt;
+  double t = 0.0; ///< s, session clock
+  Eigen::Vector3d error_mm{0, 0, 0};
+  double error_total_mm = 0.0;
+};
+
+struct AttemptCheck {
+  int attempt = 0;
+  std::string bolt;
+  double t = 0.0;           ///< when the rundown began
+  bool tip_at_bolt = false; ///< tracked tip inside the bolt's tolerance just before
+  bool unambiguous = false; ///< every hypothesis put the tip at that bolt
+  double error_mm = 0.0;
+};
+
+struct EvaluationReport {
+  std::filesystem::path session;
+  std::string tracker;
+  int particles = 0;
+  std::string init;
+  bool scored = false;        ///< false when the session has no truth.csv
+  std::string scored_rule;    ///< which truth rows the orientation figures cover
+  long samples = 0;           ///< IMU samples fed
+  long positions = 0;         ///< valid balancer positions fed
+  double ns_per_sample = 0.0; ///< tracker time per IMU sample (positions included)
+  ErrorStats total;
+  ErrorStats heading;
+  ErrorStats inclination;
+  long scored_samples = 0;
+  ErrorStats total_after_settle; ///< rows after the first settle_s of motion
+  long settled_samples = 0;
+  double tip_rmse_mm = 0.0;
+  std::vector<TipAtBolt> tip_at_bolts;
+  std::vector<std::string> sequence_truth;
+  std::vector<std::string> sequence_identified;
+  bool sequence_correct = false;
+  std::vector<AttemptCheck> attempts;
+};
+
+/// Runs and scores; throws SessionError / ConfigError / std::invalid_argument with
+/// the place named.
+EvaluationReport evaluate_session(const std::filesystem::path& dir,
+                                  const EvaluationOptions& options);
+
+} // namespace fastrack::evaluate
