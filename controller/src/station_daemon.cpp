@@ -6,6 +6,7 @@
 #include <fastrack/config/station_model.hpp>
 #include <fastrack/gx2/gx2_station.hpp>
 #include <fastrack/interlock/describe.hpp>
+#include <fastrack/journal/interlock_records.hpp>
 
 #include <boost/asio/post.hpp>
 
@@ -349,27 +350,18 @@ void StationDaemon::journal_event(const interlock::Event& e) {
       cycle_id_.reset();
     }
     break;
-  case K::FasteningResult: {
-    journal::FasteningRecord f;
-    f.cycle = cycle_id_.value_or(0);
-    f.time = clock_.to_wall(e.t);
-    f.bolt = interlock::bolt_id(station_, e.bolt_due);
-    f.sequence_index = e.sequence_index;
-    f.pset = e.result.requested_pset;
-    f.torque_target_cnm = e.result.torque_target_cnm;
-    f.ok = e.result.ok;
-    f.final_torque_cnm = e.result.final_torque_cnm;
-    f.final_angle_ddeg = e.result.final_angle_ddeg;
-    f.tip = {e.tip.x(), e.tip.y(), e.tip.z()};
-    f.identified_by = std::string(tracker_->name()) + " tolerance";
-    f.confidence = e.confidence;
-    f.attempt = e.result.attempt;
-    journal_.record_fastening(f); // committed (synchronous FULL) before we go on
-    if (e.result.ok) {
-      ++fastenings_ok_;
+  case K::FasteningResult:
+    if (e.result.attributed && cycle_id_) {
+      // Committed (synchronous FULL) before the loop goes on: a result is never lost.
+      journal::FasteningRecord f = journal::fastening_record(
+          e, station_, *cycle_id_, std::string(tracker_->name()) + " tolerance");
+      f.time = clock_.to_wall(e.t);
+      journal_.record_fastening(f);
+      if (e.result.ok) {
+        ++fastenings_ok_;
+      }
     }
     break;
-  }
   case K::Blocked:
     ++blocked_;
     break;
@@ -379,9 +371,9 @@ void StationDaemon::journal_event(const interlock::Event& e) {
   if (e.kind == K::Blocked || e.kind == K::Alarm || e.kind == K::Fault ||
       e.kind == K::FaultCleared || e.kind == K::AlarmAcknowledged || e.kind == K::FasteningResult ||
       e.kind == K::CycleStarted || e.kind == K::CycleCompleted || e.kind == K::CycleAborted) {
-    journal_.record_event(journal::EventRecord{
-        cycle_id_, clock_.to_wall(e.t), interlock::to_string(e.kind),
-        interlock::bolt_id(station_, e.bolt_at), interlock::bolt_id(station_, e.bolt_due), text});
+    journal::EventRecord row = journal::event_record(e, station_, cycle_id_);
+    row.time = clock_.to_wall(e.t);
+    journal_.record_event(row);
   }
   log_line(text);
 }

@@ -24,6 +24,9 @@ void* operator new(std::size_t size) {
 void* operator new[](std::size_t size) {
   return operator new(size);
 }
+// These replacements allocate with malloc, so free is the matching release; GCC at
+// -O1 inlines the pair and misreads it as a new/free mismatch.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept {
   std::free(p);
 }

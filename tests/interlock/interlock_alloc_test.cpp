@@ -20,6 +20,9 @@ void* operator new(std::size_t n) {
   }
   throw std::bad_alloc();
 }
+// These replacements allocate with malloc, so free is the matching release; GCC at
+// -O1 inlines the pair and misreads it as a new/free mismatch.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept {
   std::free(p);
 }

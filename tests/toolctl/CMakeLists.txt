@@ -15,3 +15,10 @@ target_compile_definitions(toolctl_pymodbus_test PRIVATE
 if(TARGET fastrack)
   add_dependencies(toolctl_toolsim_test fastrack)
 endif()
+
+# GCC 12 warns "may be used uninitialized" inside libstdc++'s own <regex> at
+# some optimisation levels (a false positive in the library's std::function
+# members); these tests parse peer output with std::regex.
+foreach(t toolctl_toolsim_test toolctl_pymodbus_test)
+  target_compile_options(${t} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+endforeach()

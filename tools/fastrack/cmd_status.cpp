@@ -11,7 +11,6 @@
 #include <boost/asio/write.hpp>
 
 #include <iostream>
-#include <regex>
 #include <string>
 
 namespace fastrack::tools {
@@ -24,18 +23,26 @@ struct StatusOptions {
 };
 
 std::string field(const std::string& json, const std::string& key) {
-  // The daemon's status line is one flat JSON object of known keys; a regex
-  // per key is enough to show it to a person.
-  const std::regex pattern("\"" + key + "\":(\"[^\"]*\"|\\[[^\\]]*\\]|[^,}]*)");
-  std::smatch m;
-  if (!std::regex_search(json, m, pattern)) {
+  // The daemon's status line is one flat JSON object of known keys (no nesting
+  // but the tip array), so a key's value runs to the next top-level comma.
+  const std::string tag = "\"" + key + "\":";
+  const std::size_t at = json.find(tag);
+  if (at == std::string::npos) {
     return "?";
   }
-  std::string v = m[1];
-  if (!v.empty() && v.front() == '"') {
-    v = v.substr(1, v.size() - 2);
+  std::size_t begin = at + tag.size();
+  std::size_t end = begin;
+  if (end < json.size() && json[end] == '"') {
+    end = json.find('"', begin + 1);
+    return end == std::string::npos ? "?" : json.substr(begin + 1, end - begin - 1);
   }
-  return v;
+  const char close = (end < json.size() && json[end] == '[') ? ']' : '\0';
+  if (close != '\0') {
+    end = json.find(close, begin);
+    return end == std::string::npos ? "?" : json.substr(begin, end - begin + 1);
+  }
+  end = json.find_first_of(",}", begin);
+  return json.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
 }
 
 int run_status(const StatusOptions& o) {
