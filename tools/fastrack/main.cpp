@@ -11,7 +11,7 @@ std::vector<SubcommandEntry>& subcommand_registry() {
   static std::vector<SubcommandEntry> registry;
   return registry;
 }
-}  // namespace fastrack::tools
+} // namespace fastrack::tools
 
 int main(int argc, char** argv) {
   using namespace fastrack::tools;

@@ -29,4 +29,4 @@ struct RegisterSubcommand {
   }
 };
 
-}  // namespace fastrack::tools
+} // namespace fastrack::tools

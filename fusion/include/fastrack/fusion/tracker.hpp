@@ -14,33 +14,33 @@ namespace fastrack::fusion {
 
 /// How a tracker starts (`fastrack evaluate --init`).
 enum class InitMode {
-  Holder,   ///< from the station's holder pose
-  Known,    ///< from a given orientation (e.g. the first valid truth row)
-  Unknown,  ///< tilt from gravity, yaw unknown
+  Holder,  ///< from the station's holder pose
+  Known,   ///< from a given orientation (e.g. the first valid truth row)
+  Unknown, ///< tilt from gravity, yaw unknown
 };
 
 struct TrackerInit {
   InitMode mode = InitMode::Unknown;
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< tool -> fixed, for Known
-  std::optional<Eigen::Vector3d> position;  ///< tracked point, if known
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity(); ///< tool -> fixed, for Known
+  std::optional<Eigen::Vector3d> position;                         ///< tracked point, if known
 };
 
 struct TrackerOptions {
-  int particles = 20;             ///< KF-PF only
-  bool use_magnetometer = false;  ///< imu-mag needs it; others may ignore it
-  std::uint64_t seed = 1;         ///< deterministic per seed
+  int particles = 20;            ///< KF-PF only
+  bool use_magnetometer = false; ///< imu-mag needs it; others may ignore it
+  std::uint64_t seed = 1;        ///< deterministic per seed
 };
 
 /// A bolt recognised as fastened (or re-assigned when a multi-hypothesis
 /// sequence resolves later).
 struct BoltEvent {
   TimeNs t = 0;
-  int fastening_index = 0;         ///< 0-based count of fastenings detected so far
+  int fastening_index = 0; ///< 0-based count of fastenings detected so far
   BoltIndex bolt = kNoBolt;
-  std::vector<BoltIndex> candidates;  ///< bolts that passed the gate
-  bool provisional = false;        ///< may still be revised
-  bool revision = false;           ///< corrects an earlier event with the same fastening_index
-  double confidence = 0.0;         ///< 0..1
+  std::vector<BoltIndex> candidates; ///< bolts that passed the gate
+  bool provisional = false;          ///< may still be revised
+  bool revision = false;             ///< corrects an earlier event with the same fastening_index
+  double confidence = 0.0;           ///< 0..1
 };
 
 class Tracker {
@@ -62,4 +62,4 @@ std::unique_ptr<Tracker> make_tracker(std::string_view name, const StationModel&
                                       const TrackerOptions& options);
 std::vector<std::string_view> tracker_names();
 
-}  // namespace fastrack::fusion
+} // namespace fastrack::fusion
