@@ -13,6 +13,10 @@ function(fastrack_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# The counting operator new of the allocation tests (tests/support): a source for their own
+# executables, since replacing operator new is per program.
+set(FASTRACK_COUNTING_ALLOCATOR ${CMAKE_CURRENT_SOURCE_DIR}/support/src/counting_allocator.cpp)
+
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
   if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)

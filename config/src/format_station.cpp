@@ -28,6 +28,7 @@ void write_header(std::string& out, const Station& station) {
   out += "baud = " + std::to_string(imu.baud) + "\n";
   out += "packet = " + toml_string(imu.packet) + "\n";
   out += "rate_hz = " + toml_float(imu.rate_hz) + "\n";
+  out += "gyro_range_dps = " + toml_float(imu.gyro_range_dps) + "  # gyro full scale\n";
   out += "mounting = " + toml_floats(imu.mounting) + "  # IMU frame -> tool frame, w x y z\n";
   out += "lever_arm = " + toml_floats(imu.lever_arm) + "  # m, tool frame\n\n";
 

@@ -82,6 +82,8 @@ void read_imu(SectionReader section, ImuConfig& imu) {
                                 show(std::ceil(needed)) + " bit/s, more than baud = " +
                                 std::to_string(imu.baud) + " carries");
   }
+  section.get("gyro_range_dps", imu.gyro_range_dps);
+  require_positive(section, "gyro_range_dps", imu.gyro_range_dps, "°/s");
   section.need("mounting", imu.mounting);
   require_unit_quaternion(section, "mounting", imu.mounting);
   section.get("lever_arm", imu.lever_arm);

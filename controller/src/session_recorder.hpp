@@ -3,7 +3,7 @@
 // can.log as they pass — so any real shift can be replayed later.
 #pragma once
 
-#include "host_clock.hpp"
+#include "recording_clock.hpp"
 
 #include <fastrack/config/station.hpp>
 #include <fastrack/protocol/can_frame.hpp>

@@ -1,12 +1,13 @@
 #include "station_daemon.hpp"
 
-#include "host_clock.hpp"
+#include "tool_event_adapter.hpp"
 
 #include <fastrack/balancer/balancer_station.hpp>
 #include <fastrack/config/station_model.hpp>
 #include <fastrack/gx2/gx2_station.hpp>
 #include <fastrack/interlock/describe.hpp>
 #include <fastrack/journal/interlock_records.hpp>
+#include <fastrack/protocol/host_clock.hpp>
 
 #include <boost/asio/post.hpp>
 
@@ -22,8 +23,11 @@ namespace asio = boost::asio;
 
 namespace {
 
-std::chrono::nanoseconds ms_to_ns(double ms) {
-  return std::chrono::nanoseconds(static_cast<std::int64_t>(ms * 1e6));
+// A period of the daemon's own timers, given in host-clock (session) time, as
+// the steady-clock wait Asio needs: under a replay's time scale the watchdog
+// and the status line keep their session-time meaning.
+std::chrono::nanoseconds session_ms_to_real(double ms) {
+  return host_clock::to_real(static_cast<TimeNs>(ms * 1e6));
 }
 
 gx2::Gx2DriverParams imu_params(const config::Station& station, const DaemonOptions& o) {
@@ -90,6 +94,7 @@ StationDaemon::StationDaemon(asio::io_context& io, config::Station station, Daem
     , tracker_(build_tracker(station_, options_))
     , interlock_(station_)
     , journal_(options_.journal)
+    , latency_(4096, host_clock::time_scale())
     , watchdog_timer_(io)
     , status_timer_(io)
     , signals_(io, SIGINT, SIGTERM) {
@@ -99,7 +104,7 @@ StationDaemon::StationDaemon(asio::io_context& io, config::Station station, Daem
 StationDaemon::~StationDaemon() = default;
 
 void StationDaemon::start() {
-  started_at_ = steady_now();
+  started_at_ = host_clock::now();
   if (options_.record) {
     recorder_.emplace(*options_.record, station_,
                       can_log_iface(options_.can.empty() ? station_.balancer.can : options_.can));
@@ -146,10 +151,11 @@ void StationDaemon::start() {
       [this](const std::string& line) { on_operator_command(line); });
 
   // An open cycle in the journal (a crash, a power cut) resumes where it stopped.
-  const TimeNs now = steady_now();
+  const TimeNs now = host_clock::now();
   if (auto open = journal_.open_cycle()) {
     if (station_.interlock.resume_open_cycle) {
       cycle_id_ = open->cycle.id;
+      tracker_->reset(fusion::TrackerInit{}); // restarted mid-cycle: not in the holder (H1)
       const std::vector<int> ok = open->ok_positions();
       log_line("resuming cycle " + std::to_string(open->cycle.id) + " with " +
                std::to_string(ok.size()) + " bolt(s) already OK");
@@ -179,6 +185,7 @@ void StationDaemon::shutdown(const std::string& why) {
   }
   stopping_ = true;
   log_line("stopping (" + why + "): tool disabled");
+  log_line(to_log_line(latency_.summary()));
   if (tool_) {
     tool_->post(ToolCommand{}); // enable off first, whatever the interlock last wanted
     tool_->stop();              // writes enable off on a live link, joins the thread
@@ -206,7 +213,9 @@ void StationDaemon::on_imu(const ImuSample& sample) {
   ++imu_samples_;
   tracker_->update_imu(sample);
   take_tracker_events();
+  deciding_imu_arrival_ = sample.arrival; // an enable decided here is timed from this packet
   handle(interlock_.update_track(tracker_->state(), sample.arrival, links()));
+  deciding_imu_arrival_.reset();
 }
 
 void StationDaemon::on_position(const PositionSample& sample) {
@@ -225,7 +234,7 @@ void StationDaemon::on_balancer_event(const balancer::BalancerEvent& event) {
   log_line(std::string("balancer: ") + balancer::to_string(event.kind) +
            (event.detail.empty() ? "" : ": " + event.detail));
   if (!balancer_valid_) {
-    handle(interlock_.update_links(steady_now(), links()));
+    handle(interlock_.update_links(host_clock::now(), links()));
   }
 }
 
@@ -234,7 +243,7 @@ void StationDaemon::on_gx2_event(const gx2::Gx2Event& event) {
   log_line(std::string("imu: ") + gx2::to_string(event.kind) +
            (event.detail.empty() ? "" : ": " + event.detail));
   if (!imu_streaming_) {
-    handle(interlock_.update_links(steady_now(), links()));
+    handle(interlock_.update_links(host_clock::now(), links()));
   }
 }
 
@@ -248,39 +257,13 @@ void StationDaemon::on_tool_event(const toolctl::ToolEvent& event) {
         if constexpr (std::is_same_v<T, toolctl::ToolLinkUp>) {
           log_line("tool controller: link up on " + e.endpoint);
         } else if constexpr (std::is_same_v<T, toolctl::ToolStatus>) {
-          interlock::ToolStatus s;
-          s.t = e.t;
-          s.ready = e.ready;
-          s.running = e.running;
-          s.fault = e.fault;
-          s.pset_active = e.pset_active;
-          handle(interlock_.update_tool_status(s));
+          handle(interlock_.update_tool_status(to_interlock(e)));
         } else if constexpr (std::is_same_v<T, toolctl::ToolPsetReadback>) {
-          interlock::PsetReadback r;
-          r.t = e.t;
-          r.sequence_index = e.sequence_index;
-          r.pset = e.pset;
-          r.torque_cnm = e.torque_cnm;
-          r.pset_active = e.pset_active;
-          r.torque_readback_cnm = e.torque_readback_cnm;
-          handle(interlock_.update_pset_readback(r));
+          handle(interlock_.update_pset_readback(to_interlock(e)));
         } else if constexpr (std::is_same_v<T, toolctl::ToolEnableSent>) {
-          if (e.enable) {
-            log_line("tool: ENABLE sent for " + interlock::bolt_id(station_, e.bolt) + " (pset " +
-                     std::to_string(e.pset) + ", " +
-                     std::to_string(static_cast<double>(e.torque_cnm) / 100.0) + " N·m)");
-          }
+          on_enable_sent(e);
         } else if constexpr (std::is_same_v<T, toolctl::ToolResult>) {
-          interlock::ToolResult r;
-          r.t = e.t;
-          r.result_seq = e.result_seq;
-          r.ok = e.ok;
-          r.torque_status = e.torque_status;
-          r.angle_status = e.angle_status;
-          r.final_torque_cnm = e.final_torque_cnm;
-          r.final_angle_ddeg = e.final_angle_ddeg;
-          r.pset = e.result_pset;
-          handle(interlock_.update_tool_result(r));
+          handle(interlock_.update_tool_result(to_interlock(e)));
         } else if constexpr (std::is_same_v<T, toolctl::ToolFault>) {
           log_line("tool controller fault: " + e.what);
           handle(interlock_.update_tool_error(e.t, e.error_number));
@@ -290,9 +273,25 @@ void StationDaemon::on_tool_event(const toolctl::ToolEvent& event) {
   send_command();
 }
 
+void StationDaemon::on_enable_sent(const toolctl::ToolEnableSent& e) {
+  if (!e.enable) {
+    return;
+  }
+  const std::optional<TimeNs> latency = latency_.enable_sent(e.sent_at);
+  std::ostringstream text;
+  text << "tool: ENABLE sent for " << interlock::bolt_id(station_, e.bolt) << " (pset " << e.pset
+       << ", " << std::fixed << std::setprecision(2) << static_cast<double>(e.torque_cnm) / 100.0
+       << " N·m)";
+  if (latency) {
+    text << " " << std::setprecision(3) << static_cast<double>(*latency) / 1e6
+         << " ms after the IMU packet";
+  }
+  log_line(text.str());
+}
+
 void StationDaemon::on_operator_command(const std::string& line) {
   using C = interlock::OperatorCommand;
-  const TimeNs now = steady_now();
+  const TimeNs now = host_clock::now();
   if (line == "cycle-start") {
     handle(interlock_.update_command(C::CycleStart, now));
   } else if (line == "cycle-stop") {
@@ -326,10 +325,12 @@ void StationDaemon::take_tracker_events() {
 }
 
 void StationDaemon::handle(std::span<const interlock::Event> events) {
+  // The command goes to the driver first: the journal's writes must not delay an enable
+  // or, worse, a disable.
+  send_command();
   for (const auto& e : events) {
     journal_event(e);
   }
-  send_command();
 }
 
 void StationDaemon::journal_event(const interlock::Event& e) {
@@ -387,6 +388,15 @@ void StationDaemon::send_command() {
                     c.sequence_index == posted_.sequence_index && c.pset == posted_.pset &&
                     c.torque_cnm == posted_.torque_cnm;
   if (!same) {
+    if (c.enable && !(posted_once_ && posted_.enable)) {
+      if (deciding_imu_arrival_) {
+        latency_.enable_decided(*deciding_imu_arrival_);
+      } else {
+        latency_.enable_decided_other();
+      }
+    } else if (!c.enable && posted_.enable) {
+      latency_.disable_decided();
+    }
     tool_->post(c); // the driver's mailbox: latest wins, never blocks
     posted_ = c;
     posted_once_ = true;
@@ -403,19 +413,19 @@ interlock::LinkTimes StationDaemon::links() const {
 }
 
 void StationDaemon::arm_watchdog() {
-  watchdog_timer_.expires_after(ms_to_ns(options_.watchdog_period_ms));
+  watchdog_timer_.expires_after(session_ms_to_real(options_.watchdog_period_ms));
   watchdog_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (ec || stopping_) {
       return;
     }
     // Staleness must be seen even when no sample comes at all (the IMU stream stopped).
-    handle(interlock_.update_links(steady_now(), links()));
+    handle(interlock_.update_links(host_clock::now(), links()));
     arm_watchdog();
   });
 }
 
 void StationDaemon::arm_status() {
-  status_timer_.expires_after(ms_to_ns(options_.status_period_s * 1e3));
+  status_timer_.expires_after(session_ms_to_real(options_.status_period_s * 1e3));
   status_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (ec || stopping_) {
       return;
@@ -429,7 +439,7 @@ void StationDaemon::arm_status() {
 }
 
 StationStatus StationDaemon::status() const {
-  const TimeNs now = steady_now();
+  const TimeNs now = host_clock::now();
   const auto age_ms = [now](TimeNs t) {
     return t == interlock::kNever || t == 0 ? -1.0 : static_cast<double>(now - t) / 1e6;
   };
@@ -465,11 +475,13 @@ StationStatus StationDaemon::status() const {
   s.positions = positions_;
   s.fastenings_ok = fastenings_ok_;
   s.blocked = blocked_;
+  s.time_scale = host_clock::time_scale();
+  s.enable_latency = latency_.summary();
   return s;
 }
 
 void StationDaemon::log_line(const std::string& text) {
-  const double t = static_cast<double>(steady_now() - started_at_) / 1e9;
+  const double t = static_cast<double>(host_clock::now() - started_at_) / 1e9;
   std::ostringstream o;
   o << "[" << std::fixed << std::setprecision(3) << std::setw(9) << t << "] " << text << "\n";
   log_ << o.str() << std::flush;

@@ -5,7 +5,8 @@
 // whose events are posted back onto the loop.
 #pragma once
 
-#include "host_clock.hpp"
+#include "enable_latency.hpp"
+#include "recording_clock.hpp"
 #include "session_recorder.hpp"
 #include "station_status.hpp"
 #include "status_server.hpp"
@@ -68,6 +69,7 @@ private:
   void on_balancer_event(const balancer::BalancerEvent& event);
   void on_gx2_event(const gx2::Gx2Event& event);
   void on_tool_event(const toolctl::ToolEvent& event);
+  void on_enable_sent(const toolctl::ToolEnableSent& event);
   void on_operator_command(const std::string& line);
   void handle(std::span<const interlock::Event> events);
   void journal_event(const interlock::Event& event);
@@ -94,6 +96,8 @@ private:
   std::unique_ptr<balancer::BalancerNode> balancer_;
   std::unique_ptr<toolctl::ToolController> tool_;
   std::unique_ptr<StatusServer> status_server_;
+  EnableLatency latency_;
+  std::optional<TimeNs> deciding_imu_arrival_; ///< set while an IMU sample's update runs
   boost::asio::steady_timer watchdog_timer_;
   boost::asio::steady_timer status_timer_;
   boost::asio::signal_set signals_;

@@ -65,7 +65,14 @@ std::string to_json(const StationStatus& s) {
     << ",\"balancer_valid\":" << flag(s.balancer_valid)
     << ",\"tool_link_up\":" << flag(s.tool_link_up) << ",\"imu_samples\":" << s.imu_samples
     << ",\"imu_checksum_errors\":" << s.imu_checksum_errors << ",\"positions\":" << s.positions
-    << ",\"fastenings_ok\":" << s.fastenings_ok << ",\"blocked\":" << s.blocked << "}";
+    << ",\"fastenings_ok\":" << s.fastenings_ok << ",\"blocked\":" << s.blocked
+    << ",\"time_scale\":" << number(s.time_scale) << ",\"enable_latency_n\":" << s.enable_latency.n
+    << ",\"enable_latency_window\":" << s.enable_latency.window
+    << ",\"enable_latency_median_ms\":" << number(s.enable_latency.median_ms)
+    << ",\"enable_latency_p99_ms\":" << number(s.enable_latency.p99_ms)
+    << ",\"enable_latency_max_ms\":" << number(s.enable_latency.max_ms)
+    << ",\"enable_latency_withdrawn\":" << s.enable_latency.unmatched
+    << ",\"enable_latency_other\":" << s.enable_latency.other << "}";
   return o.str();
 }
 
@@ -98,6 +105,19 @@ std::string to_log_line(const StationStatus& s) {
     o << " | ALARM " << s.alarm;
   }
   return o.str();
+}
+
+std::string to_log_line(const LatencySummary& s) {
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "enable latency (IMU packet arrival -> TOOL_ENABLE request sent): n %llu, "
+                "median %.3f ms, p99 %.3f ms, max %.3f ms (over the last %llu; %llu withdrawn, "
+                "%llu decided on another input)",
+                static_cast<unsigned long long>(s.n), s.median_ms, s.p99_ms, s.max_ms,
+                static_cast<unsigned long long>(s.window),
+                static_cast<unsigned long long>(s.unmatched),
+                static_cast<unsigned long long>(s.other));
+  return text;
 }
 
 } // namespace fastrack::controller

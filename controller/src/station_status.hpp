@@ -2,6 +2,8 @@
 // record, rendered as a log line once a second and as JSON on the status socket.
 #pragma once
 
+#include "enable_latency.hpp"
+
 #include <fastrack/fusion/types.hpp>
 
 #include <cstdint>
@@ -40,9 +42,13 @@ struct StationStatus {
   std::uint64_t positions = 0;
   std::uint64_t fastenings_ok = 0;
   std::uint64_t blocked = 0;
+  double time_scale = 1.0; ///< host clock speed (stationd --time-scale, replays only)
+  LatencySummary enable_latency;
 };
 
 std::string to_json(const StationStatus& s);
 std::string to_log_line(const StationStatus& s);
+/// "enable latency: n … median … p99 … max … ms …", the line stationd prints at shutdown.
+std::string to_log_line(const LatencySummary& s);
 
 } // namespace fastrack::controller

@@ -42,14 +42,17 @@ void set_q(ParticleArrays& ps, std::size_t i, const Eigen::Quaterniond& q) {
   ps.q[3][i] = q.z();
 }
 
-/// §4: the particle takes the orientation the bolt implies, re-spread at a
-/// tenth of the noise the process adds over one window.
+/// §4: the particle moves towards the orientation the bolt implies by the gain
+/// (1: takes it, the thesis), then is re-spread at a tenth of the noise the
+/// process adds over one window.
 void correct_at_bolt(KfPfState& st, std::size_t i, const StationModel& station,
-                     const KfPfParams& params, BoltIndex bolt) {
+                     const KfPfParams& params, BoltIndex bolt, double gain) {
   auto& ps = st.particles;
   const BoltModel& b = station.bolts[static_cast<std::size_t>(bolt)];
-  const Eigen::Quaterniond q = orientation_at_bolt(st.last_position, b.position, b.axis,
-                                                   station.tip_offset, particle_q(ps, i));
+  const Eigen::Quaterniond qi = particle_q(ps, i);
+  const Eigen::Quaterniond q_bolt =
+      orientation_at_bolt(st.last_position, b.position, b.axis, station.tip_offset, qi);
+  const Eigen::Quaterniond q = gain >= 1.0 ? q_bolt : qi.slerp(gain, q_bolt);
   const double sigma =
       params.respread_fraction * params.orientation_noise * std::sqrt(params.window_s);
   const Eigen::Vector3d r(st.random.normal(), st.random.normal(), st.random.normal());
@@ -59,6 +62,47 @@ void correct_at_bolt(KfPfState& st, std::size_t i, const StationModel& station,
     ps.vc[c][i] = ps.v[c][i];
   }
   ps.ape[i] = 0.0;
+}
+
+/// The gain of the bolt's orientation against the particles' (kfpf_params.hpp,
+/// orientation_sigma_floor): a scalar Kalman gain on the rotation, with a gate
+/// that falls back to the thesis' full correction when the two disagree.
+double bolt_correction_gain(const KfPfState& st, const StationModel& station,
+                            const KfPfParams& params, BoltIndex bolt) {
+  if (params.bolt_gain_override >= 0.0) {
+    return std::min(params.bolt_gain_override, 1.0);
+  }
+  if (!st.orientation_known) {
+    return 1.0;
+  }
+  const auto& ps = st.particles;
+  const std::size_t n = ps.size();
+  const Eigen::Quaterniond centre = particle_q(ps, st.best);
+  // Spread of the cloud about the best particle, and the mean's distance from the bolt's.
+  double spread = 0.0;
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Quaterniond qi = particle_q(ps, i);
+    const double angle = qi.angularDistance(centre);
+    spread += ps.weight[i] * angle * angle;
+    const double sign = qi.dot(centre) < 0.0 ? -1.0 : 1.0;
+    sum += sign * ps.weight[i] * Eigen::Vector4d(qi.w(), qi.x(), qi.y(), qi.z());
+  }
+  const Eigen::Quaterniond mean = Eigen::Quaterniond(sum[0], sum[1], sum[2], sum[3]).normalized();
+  const BoltModel& b = station.bolts[static_cast<std::size_t>(bolt)];
+  const Eigen::Quaterniond q_bolt =
+      orientation_at_bolt(st.last_position, b.position, b.axis, station.tip_offset, mean);
+  const Eigen::Vector3d arm = b.position - st.last_position - station.tip_offset.z() * b.axis;
+  const double lever = std::max(arm.norm(), 1e-3);
+  const double sigma_bolt = station.position_max_error / std::sqrt(3.0) / lever;
+  const double var_pf =
+      std::max(spread, params.orientation_sigma_floor * params.orientation_sigma_floor);
+  const double var_bolt = sigma_bolt * sigma_bolt;
+  const double gap = mean.angularDistance(q_bolt);
+  if (gap > params.bolt_gate_sigmas * std::sqrt(var_pf + var_bolt)) {
+    return 1.0;
+  }
+  return var_pf / (var_pf + var_bolt);
 }
 
 struct ParticleChoice {
@@ -75,6 +119,7 @@ void identify_fastened_bolt(KfPfState& st, const StationModel& station, const Kf
     // A bolt has fixed the orientation: the start-up noise schedule and the long
     // first window are over, and a fresh window begins.
     st.orientation_known = true;
+    st.reacquiring = false;
     st.moving_time_s = std::max(st.moving_time_s, params.unknown_noise_settle_s);
     st.window_elapsed_s = 0.0;
     st.window_length_s = params.window_s;
@@ -160,10 +205,14 @@ void identify_fastened_bolt(KfPfState& st, const StationModel& station, const Kf
     event.bolt = first_choice;
     // One pool again; every particle collapses onto the bolt's orientation.
     st.hypotheses.assign(1, SequenceHypothesis{});
+    // Right after a multi-hypothesis resolution the pools were each corrected to
+    // their own bolt: the full correction, as the thesis does.
+    const double gain =
+        ambiguous_before ? 1.0 : bolt_correction_gain(st, station, params, first_choice);
     for (std::size_t i = 0; i < n; ++i) {
       ps.hypothesis[i] = 0;
       ps.tape[i] = 0.0;
-      correct_at_bolt(st, i, station, params, first_choice);
+      correct_at_bolt(st, i, station, params, first_choice, gain);
     }
     corrected();
     events.push_back(std::move(event));
@@ -219,7 +268,8 @@ void identify_fastened_bolt(KfPfState& st, const StationModel& station, const Kf
   st.hypotheses = std::move(next_hypotheses);
   for (std::size_t i = 0; i < n; ++i) {
     correct_at_bolt(st, i, station, params,
-                    st.hypotheses[static_cast<std::size_t>(st.particles.hypothesis[i])].current);
+                    st.hypotheses[static_cast<std::size_t>(st.particles.hypothesis[i])].current,
+                    1.0);
   }
   corrected();
   st.best = 0;

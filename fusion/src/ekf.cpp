@@ -3,6 +3,7 @@
 // filter", 2017, §7, global-error form):
 //   δṗ = δv,  δv̇ = −[C(f − b_a)]× δθ − C δb_a,  δθ̇ = −C δb_g,  δḃ = w.
 #include <fastrack/fusion/ekf.hpp>
+#include <fastrack/fusion/holder_anchor.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 
 #include <algorithm>
@@ -23,7 +24,8 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
 
 Ekf::Ekf(const StationModel& station, const EkfParams& params)
     : station_(station)
-    , params_(params) {
+    , params_(params)
+    , holder_(station) {
   reset(TrackerInit{});
 }
 
@@ -37,6 +39,7 @@ void Ekf::reset(const TrackerInit& init) {
     init_.position = station_.holder->tip - station_.holder->orientation * station_.tip_offset;
   }
   st_ = EkfState();
+  holder_.reset();
   out_ = TrackState{};
   out_.orientation = init_.orientation;
 }
@@ -115,6 +118,17 @@ void Ekf::update_imu(const ImuSample& sample) {
                                                  dt);
   }
   st_.cov = f * st_.cov * f.transpose() + q;
+  // Tool in its holder (§4.4.2): seated ends a cycle; the seat re-anchors the attitude.
+  HolderInputs seat;
+  seat.t = sample.t;
+  seat.force = force;
+  seat.rate = omega;
+  seat.have_position = st_.have_position;
+  seat.position = st_.last_position;
+  seat.orientation = st_.q;
+  if (holder_.update_with_own_stillness(seat)) {
+    anchor_ekf(st_, holder_); // (4-30)
+  }
   publish(sample.t);
 }
 
@@ -149,6 +163,7 @@ void Ekf::update_position(const PositionSample& sample) {
 
 void Ekf::publish(TimeNs t) {
   out_.t = t;
+  out_.in_holder = holder_.seated();
   if (!st_.initialised) {
     out_.valid = false;
     if (st_.have_position) {

@@ -1,10 +1,12 @@
 // KF-PF tracker (kfpf.hpp). Equation numbers are the thesis' (algorithms.md §5).
 #include <fastrack/fusion/bolt_identification.hpp>
+#include <fastrack/fusion/holder_anchor.hpp>
 #include <fastrack/fusion/kfpf.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <utility>
@@ -54,7 +56,8 @@ void ParticleArrays::copy_from(const ParticleArrays& s, std::size_t from, std::s
 KfPf::KfPf(const StationModel& station, const KfPfParams& params, std::uint64_t seed)
     : station_(station)
     , params_(params)
-    , seed_(seed) {
+    , seed_(seed)
+    , holder_(station) {
   if (params_.particles < 1) {
     throw std::invalid_argument("kfpf: particles must be at least 1");
   }
@@ -91,6 +94,7 @@ void KfPf::reset(const TrackerInit& init) {
   st_.identified.reserve(station_.bolts.size() + 64);
   events_.clear();
   events_.reserve(16);
+  holder_.reset();
   out_ = TrackState{};
   out_.orientation = init_.orientation;
   out_.hypotheses.reserve(n + 1);
@@ -102,12 +106,88 @@ void KfPf::set_seed(std::uint64_t seed) {
 }
 
 double KfPf::noise_scale() const {
-  if (init_.mode != InitMode::Unknown || params_.unknown_noise_settle_s <= 0.0) {
+  if (params_.unknown_noise_settle_s <= 0.0) {
     return 1.0;
   }
-  // Thesis §6.4.1: high initial noise decreasing monotonically to its final value.
-  const double left = std::max(0.0, 1.0 - st_.moving_time_s / params_.unknown_noise_settle_s);
+  // Thesis §6.4.1: high initial noise decreasing monotonically to its final value;
+  // the same schedule again from a re-spread after gyro saturation.
+  double since = std::numeric_limits<double>::infinity();
+  if (init_.mode == InitMode::Unknown) {
+    since = st_.moving_time_s;
+  }
+  if (st_.reacquiring) {
+    since = std::min(since, st_.moving_time_s - st_.reacquire_start_s);
+  }
+  const double left = std::max(0.0, 1.0 - since / params_.unknown_noise_settle_s);
   return 1.0 + (params_.unknown_noise_gain - 1.0) * left;
+}
+
+bool KfPf::track_saturation(const Eigen::Vector3d& raw_gyro) {
+  // A component at the range is clipped (thesis Table 6-4: beyond the linear range
+  // the integrated angle falls short by an unknown amount). A clipped A/D output
+  // sits on its limit: the same reading twice running. A fast rate that is not
+  // clipped (a sensor with a wider range than the station says, e.g. BROAD's) moves
+  // from sample to sample and is not taken for saturation.
+  const double limit = params_.saturation_fraction * station_.gyro_range;
+  bool clipped = false;
+  for (Eigen::Index a = 0; a < 3; ++a) {
+    const bool flat = std::abs(raw_gyro[a] - st_.previous_raw_gyro[a]) <=
+                      params_.saturation_flat_fraction * std::abs(raw_gyro[a]);
+    if (std::abs(raw_gyro[a]) >= limit && flat) {
+      clipped = true;
+      const double sign = raw_gyro[a] < 0.0 ? -1.0 : 1.0;
+      st_.saturation_axis += sign * (station_.imu_to_tool * Eigen::Vector3d::Unit(a));
+    }
+  }
+  st_.previous_raw_gyro = raw_gyro;
+  if (clipped) {
+    ++st_.saturated_samples;
+  }
+  return clipped;
+}
+
+void KfPf::respread_after_saturation() {
+  // The angle about the clipped axis fell short by an unknown amount, with the
+  // sign of the clipped rate, at most (true rate − range)·T_clip: spread the
+  // particles over [0, that bound] about the axis (360°/N apart, as (6-19), when
+  // the bound is a full turn) and let the windows choose again.
+  auto& ps = st_.particles;
+  const std::size_t n = ps.size();
+  const double norm = st_.saturation_axis.norm();
+  const Eigen::Vector3d axis =
+      norm > 0.0 ? Eigen::Vector3d(st_.saturation_axis / norm) : Eigen::Vector3d::UnitZ();
+  const double bound = params_.saturation_rate_margin * station_.gyro_range * st_.saturated_time_s;
+  const double full = 2.0 * std::numbers::pi;
+  const double span = std::min(bound, full);
+  const double offset = st_.random.uniform();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double angle = span * (static_cast<double>(i) + offset) / static_cast<double>(n);
+    const Eigen::Quaterniond q =
+        (particle(i) * rotation_vector_to_quaternion(angle * axis)).normalized();
+    ps.q[0][i] = q.w();
+    ps.q[1][i] = q.x();
+    ps.q[2][i] = q.y();
+    ps.q[3][i] = q.z();
+    ps.weight[i] = 1.0 / static_cast<double>(n);
+    ps.ape[i] = 0.0;
+    ps.innovation[i] = 0.0;
+  }
+  for (std::size_t c = 0; c < 3; ++c) {
+    std::copy(ps.p[c].begin(), ps.p[c].end(), ps.pc[c].begin());
+    std::copy(ps.v[c].begin(), ps.v[c].end(), ps.vc[c].begin());
+  }
+  st_.saturation_axis.setZero();
+  st_.saturated_time_s = 0.0;
+  st_.window_elapsed_s = 0.0;
+  if (bound <= params_.saturation_valid_max_rad) {
+    // A short clip: the spread covers it, the next window chooses, the track stays valid.
+    st_.orientation_known = true;
+    return;
+  }
+  st_.window_length_s = params_.first_window_unknown_s;
+  st_.orientation_known = false;
+  st_.reacquiring = true;
+  st_.reacquire_start_s = st_.moving_time_s;
 }
 
 void KfPf::draw_particles(const Eigen::Quaterniond& centre, double sigma, bool spread_yaw,
@@ -202,11 +282,13 @@ void KfPf::step_particles(const Eigen::Vector3d& omega, const Eigen::Vector3d& f
                           TimeNs t) {
   auto& ps = st_.particles;
   const std::size_t n = ps.size();
-  const bool still = st_.stationary;
+  const bool still = st_.stationary || st_.on_bolt;
   // The shared Riccati step: one covariance and gain for every particle and axis.
+  // On a bolt the accelerometer measures the rundown's vibration, not the tool's
+  // motion: the balancer alone holds the position then.
   const double kf_dt = std::clamp(seconds(t - st_.t_kf), 0.0, kMaxStep);
   st_.riccati.predict(kf_dt);
-  const PositionGain k = st_.riccati.update_acceleration();
+  const PositionGain k = st_.on_bolt ? PositionGain::Zero() : st_.riccati.update_acceleration();
   st_.t_kf = std::max(st_.t_kf, t);
 
   if (!still) {
@@ -474,7 +556,14 @@ void KfPf::end_window() {
   st_.best = new_best;
   st_.window_elapsed_s = 0.0;
   st_.window_length_s = params_.window_s;
-  st_.orientation_known = true;
+  // After a re-spread (gyro saturation) one window is not enough to trust the
+  // heading again: valid once the re-spread's noise schedule has run out (the
+  // windows have chosen over that much motion) or a bolt re-anchored it.
+  if (st_.reacquiring &&
+      st_.moving_time_s - st_.reacquire_start_s >= params_.unknown_noise_settle_s) {
+    st_.reacquiring = false;
+  }
+  st_.orientation_known = !st_.reacquiring;
 }
 
 void KfPf::update_imu(const ImuSample& sample) {
@@ -492,6 +581,9 @@ void KfPf::update_imu(const ImuSample& sample) {
   st_.t_imu = sample.t;
   const bool was_quiet_from_start = st_.t_quiet == st_.t_first;
   detect_stationary_imu(gyro - st_.gyro_bias, force, sample.t);
+  // Tool in its holder (§4.4.2): seated ends a cycle, taken out starts one.
+  const bool anchor =
+      holder_.update(kfpf_holder_inputs(st_, gyro - st_.gyro_bias, force, sample.t));
   st_.fastening.update(sample.t, force);
   const bool fastening_now = st_.fastening.onset();
 
@@ -509,6 +601,23 @@ void KfPf::update_imu(const ImuSample& sample) {
     }
     finish_initialisation();
   }
+  if (anchor) {
+    anchor_particles(st_, holder_, station_, params_); // (4-30): heading known again
+    st_.reacquiring = false; // the seat re-anchors a heading lost to gyro saturation too
+  }
+
+  // Gyro saturation: not valid while clipped, re-spread when back in range.
+  const bool clipped = track_saturation(sample.gyro);
+  if (clipped) {
+    st_.saturated_time_s += dt;
+    if (params_.saturation_rate_margin * station_.gyro_range * st_.saturated_time_s >
+        params_.saturation_valid_max_rad) {
+      st_.orientation_known = false;
+    }
+  } else if (st_.saturated) {
+    respread_after_saturation();
+  }
+  st_.saturated = clipped;
 
   Eigen::Vector3d omega = gyro - st_.gyro_bias; // Rule 6-3
   if (station_.lever_arm.squaredNorm() > 0.0 && dt > 0.0) {
@@ -519,15 +628,19 @@ void KfPf::update_imu(const ImuSample& sample) {
     force -= omega.cross(omega.cross(r)) + alpha.cross(r);
   }
   st_.previous_gyro = omega;
-  if (st_.stationary) {
+  // During a rundown the bit is seated in the bolt: the tool is held in the pose
+  // the bolt fixes (§4), and the gyro sees the motor's vibration. Integrating it
+  // walked the heading ~0.7° off in a 2 s rundown; hold it, as Rule 6-4 does at rest.
+  st_.on_bolt = params_.hold_on_bolt && st_.fastening.fastening() && st_.have_position;
+  if (st_.stationary || st_.on_bolt) {
     omega.setZero(); // Rule 6-4
   }
   step_particles(omega, force, dt, sample.t);
-  if (!st_.stationary) {
+  if (!st_.stationary && !st_.on_bolt) {
     st_.window_elapsed_s += dt;
     st_.moving_time_s += dt;
   }
-  if (st_.window_elapsed_s >= st_.window_length_s) {
+  if (st_.window_elapsed_s >= st_.window_length_s && !st_.saturated) {
     end_window();
   }
   if (fastening_now && st_.have_position) {
@@ -549,8 +662,12 @@ void KfPf::update_position(const PositionSample& sample) {
     st_.stationary = false;
   }
   ++st_.quiet_position_n;
-  st_.quiet_position_mean +=
-      (sample.p - st_.quiet_position_mean) / static_cast<double>(st_.quiet_position_n);
+  // The mean forgets over t_stationary (choice): the balancer's error drifts slowly
+  // (thesis Fig. 6-15, up to ~1 mm/s), and against the mean of a long rest that drift
+  // alone broke the rest every few seconds and let the gyro's bias walk in.
+  const double forget = std::max(1.0 / static_cast<double>(st_.quiet_position_n),
+                                 station_.position_period_s / params_.still_time_s);
+  st_.quiet_position_mean += (sample.p - st_.quiet_position_mean) * std::min(1.0, forget);
   st_.have_position = true;
   st_.last_position = sample.p;
   st_.t_last_position = sample.t;
@@ -566,7 +683,7 @@ void KfPf::update_position(const PositionSample& sample) {
   const PositionGain k = st_.riccati.update_position();
   auto& ps = st_.particles;
   const std::size_t n = ps.size();
-  const bool moving = !st_.stationary;
+  const bool moving = !st_.stationary && !st_.on_bolt;
   for (std::size_t c = 0; c < 3; ++c) {
     const double z = sample.p[static_cast<Eigen::Index>(c)];
     double* p = ps.p[c].data();
@@ -587,6 +704,7 @@ void KfPf::update_position(const PositionSample& sample) {
 
 void KfPf::publish(TimeNs t) {
   out_.t = t;
+  out_.in_holder = holder_.seated();
   out_.stationary = st_.stationary;
   out_.fastening = st_.fastening.fastening();
   if (st_.phase != KfPfPhase::Tracking) {

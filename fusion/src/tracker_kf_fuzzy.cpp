@@ -40,7 +40,8 @@ KfFuzzyTracker::KfFuzzyTracker(const StationModel& station, const KfFuzzyParams&
     , fastening_(params_.fastening)
     , bolts_(station_, params_.bolt)
     , gyro_bias_(GyroBiasParams{params_.gyro_bias_s})
-    , fastened_(station.bolts.size(), false) {
+    , fastened_(station.bolts.size(), false)
+    , holder_(station) {
   events_.reserve(16);
   reset(TrackerInit{});
 }
@@ -70,6 +71,7 @@ void KfFuzzyTracker::reset(const TrackerInit& init) {
   stationary_.reset_state();
   fastening_.reset_state();
   gyro_bias_.reset_state();
+  holder_.reset();
   std::fill(fastened_.begin(), fastened_.end(), false);
   events_.clear();
   out_ = {};
@@ -183,9 +185,15 @@ void KfFuzzyTracker::update_imu(const ImuSample& sample) {
   }
   Eigen::Quaterniond q = orientation();
 
-  // Position KF: predict to now, measure the rotated accelerometer on A.
+  // Position KF: predict to now, measure the rotated accelerometer on A. Not
+  // during a rundown: the reaction vibration (peaks above 20 m/s², clipped by the
+  // accelerometer's range) is no motion of the tool held on the bolt, and fed in it
+  // walked the position tens of mm off in the second the rundown lasts, past the
+  // bolt gate (5-17). The balancer alone holds the position then.
+  const bool fastening = fastening_.update(t, accel);
+  const bool vibrating = fastening || accel.norm() > params_.fastening.peak_threshold;
   predict_position(t);
-  {
+  if (!vibrating) {
     const Eigen::Vector3d a_fixed = q * accel;
     const double r = params_.accel_noise * params_.accel_noise;
     const Eigen::Vector3d k = state_.p_pos.col(2) / (state_.p_pos(2, 2) + r);
@@ -206,7 +214,22 @@ void KfFuzzyTracker::update_imu(const ImuSample& sample) {
   } else {
     state_.runtime_s += dt;
   }
-  const bool fastening = fastening_.update(t, accel);
+  // Tool in its holder (§4.4.2): seated ends a cycle, and the seat is a full correction.
+  HolderInputs seat;
+  seat.t = t;
+  seat.stationary = stationary;
+  seat.mean_force = stationary_.mean_accel();
+  seat.force = accel;
+  seat.rate = gyro;
+  seat.have_position = state_.positioned;
+  seat.position = state_.x_pos.row(0).transpose();
+  seat.orientation = q;
+  if (holder_.update(seat)) {
+    set_orientation(holder_.pose().orientation, holder_.params().phi_sigma); // (4-30)
+    state_.x_ori.tail<3>().setZero();
+    state_.runtime_s = 0.0;
+    q = orientation();
+  }
   if (fastening_.onset()) {
     identify_bolt(t);
   }
@@ -272,7 +295,7 @@ void KfFuzzyTracker::publish(TimeNs t, bool stationary, bool fastening) {
   out_.tip_sigma = std::sqrt(state_.p_pos(0, 0)) + 2.0 * sigma_q * station_.tip_offset.norm();
   out_.stationary = stationary;
   out_.fastening = fastening;
-  out_.in_holder = false;
+  out_.in_holder = holder_.seated();
   out_.valid = state_.oriented && state_.positioned;
 }
 

@@ -29,10 +29,22 @@ Interlock::Interlock(const config::Station& station, const InterlockParams& para
     , balancer_stale_ns_(ms_to_ns(params.config.balancer_stale_ms))
     , tool_stale_ns_(ms_to_ns(params.config.tool_stale_ms))
     , grace_ns_(ms_to_ns(params.disable_grace_ms))
-    , result_timeout_ns_(ms_to_ns(params.result_timeout_ms)) {
+    , result_timeout_ns_(ms_to_ns(params.result_timeout_ms))
+    , departure_ns_(ms_to_ns(params.departure_ms))
+    , fastening_lag_ns_(ms_to_ns(params.fastening_lag_ms)) {
   targets_.reserve(station.bolts.size());
   for (const auto& b : station.bolts) {
     targets_.push_back(make_target(b));
+  }
+  // The hysteresis must not let the widened shape reach any other bolt's: at most a
+  // quarter of the smallest gap between two shapes (each taken as its bounding sphere).
+  enable_exit_margin_m_ = std::max(0.0, params.enable_exit_margin_m);
+  for (std::size_t i = 0; i < targets_.size(); ++i) {
+    for (std::size_t j = i + 1; j < targets_.size(); ++j) {
+      const double gap = (targets_[i].position - targets_[j].position).norm() -
+                         bounding_radius(targets_[i]) - bounding_radius(targets_[j]);
+      enable_exit_margin_m_ = std::min(enable_exit_margin_m_, std::max(0.0, gap / 4.0));
+    }
   }
   sequence_.reserve(station.sequence.size());
   for (const auto& id : station.sequence) {
@@ -137,7 +149,11 @@ DisableReason Interlock::first_failing() const {
   }
   const BoltIndex due = due_bolt();
   const BoltTarget& target = targets_[static_cast<std::size_t>(due)];
-  if (!have_track_ || !tip_inside(target, tip_)) {
+  // Hysteresis: enabled here already, the tool stays so out to the widened shape, so a
+  // tip on the boundary does not flip enable sample by sample. Enable itself needs the
+  // shape proper, and only at the bolt it was given for.
+  const bool holding = command_.enable && armed_position_ == position_;
+  if (!have_track_ || !tip_inside(target, tip_, holding ? enable_exit_margin_m_ : 0.0)) {
     return DisableReason::NotAtDueBolt;
   }
   if (!axis_within(target, tool_axis_)) {
@@ -243,6 +259,7 @@ void Interlock::start_cycle(CycleSource source) {
   position_ = 0;
   armed_position_ = -1;
   result_hold_ = false;
+  settled_bolt_ = kNoBolt;
   emit(EventKind::CycleStarted).source = source;
   request_pset();
 }
@@ -265,6 +282,7 @@ void Interlock::end_cycle(CycleSource source) {
   // then recorded (unattributed) without a RunningDisabled alarm.
   result_hold_ = false;
   pset_confirmed_ = false;
+  settled_bolt_ = kNoBolt;
   // Keep enable as it is: evaluate() drops it and reports Disabled(NoCycle).
   const bool enabled = command_.enable;
   command_ = ToolCommand{};
@@ -316,6 +334,7 @@ std::span<const Event> Interlock::resume_cycle(TimeNs t, std::span<const int> ok
     }
     armed_position_ = -1;
     result_hold_ = false;
+    settled_bolt_ = kNoBolt;
     position_ = 0; // for the CycleStarted event; advance() finds the first not OK
     Event& e = emit(EventKind::CycleStarted);
     e.source = CycleSource::Resume;

@@ -47,9 +47,10 @@ std::span<const Event> Interlock::update_track(const TrackState& track, TimeNs n
   }
 
   if (track.valid) {
+    update_departure(track.fastening);
     update_visit();
   } else {
-    visit_ = kNoBolt;
+    visit_ = kNoBolt; // an invalid sample says nothing about leaving the settled bolt
   }
 
   // Confidence of the bolt that matters: the due one in a cycle, else the visited one.
@@ -69,7 +70,10 @@ std::span<const Event> Interlock::update_track(const TrackState& track, TimeNs n
   // IMU fastening while the tool is disabled and not running: bypass. Only
   // the rising edge counts, and not right after enable dropped (the detector
   // lags the end of an enabled rundown).
-  if (track.fastening && !fastening_ && !command_.enable && !rundown_ && !in_disable_grace()) {
+  const bool late_detection =
+      last_result_at_ != kNever && now_ - last_result_at_ <= fastening_lag_ns_;
+  if (track.fastening && !fastening_ && !command_.enable && !rundown_ && !in_disable_grace() &&
+      !late_detection) {
     raise_alarm(AlarmKind::Bypass);
   }
   fastening_ = track.fastening;
@@ -90,6 +94,25 @@ std::span<const Event> Interlock::update_track(const TrackState& track, TimeNs n
   return finish();
 }
 
+void Interlock::update_departure(bool fastening) {
+  if (settled_bolt_ == kNoBolt) {
+    return;
+  }
+  const bool outside = !tip_inside(targets_[static_cast<std::size_t>(settled_bolt_)], tip_,
+                                   params_.visit_exit_margin_m);
+  if (!outside || fastening) {
+    settled_outside_since_ = kNever; // still there, or the rundown's motion is not over
+    return;
+  }
+  if (settled_outside_since_ == kNever) {
+    settled_outside_since_ = now_;
+  }
+  if (now_ - settled_outside_since_ >= departure_ns_) {
+    settled_bolt_ = kNoBolt; // gone: a return to it is a new try
+    settled_outside_since_ = kNever;
+  }
+}
+
 void Interlock::update_visit() {
   if (visit_ != kNoBolt &&
       tip_inside(targets_[static_cast<std::size_t>(visit_)], tip_, params_.visit_exit_margin_m)) {
@@ -107,8 +130,9 @@ void Interlock::update_visit() {
       best = d;
     }
   }
-  // A new visit at a bolt that is not the due one: block it, once per visit.
-  if (visit_ != kNoBolt && cycle_active_ && visit_ != due_bolt()) {
+  // A new visit at a bolt that is not the due one: block it, once per visit. The
+  // bolt just fastened, before the tip has left it, is the visit that fastened it.
+  if (visit_ != kNoBolt && cycle_active_ && visit_ != due_bolt() && visit_ != settled_bolt_) {
     emit(EventKind::Blocked);
   }
 }
@@ -187,6 +211,9 @@ std::span<const Event> Interlock::update_tool_result(const ToolResult& result) {
   // The tool controller runs only while enabled, so a result since the last
   // enable belongs to the position that was enabled.
   const int position = armed_position_;
+  if (position >= 0) {
+    last_result_at_ = now_;
+  }
   end_rundown();
   armed_position_ = -1;
 
@@ -224,6 +251,8 @@ std::span<const Event> Interlock::update_tool_result(const ToolResult& result) {
   result_hold_ = true;
   if (r.ok) {
     done_[static_cast<std::size_t>(position_)] = 1;
+    settled_bolt_ = due_bolt();
+    settled_outside_since_ = kNever;
     advance();
   } else {
     ++nok_count_;

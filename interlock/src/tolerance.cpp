@@ -31,6 +31,13 @@ bool tip_inside(const BoltTarget& bolt, const Eigen::Vector3d& tip, double margi
   return radial <= bolt.radius + margin && std::abs(axial) <= bolt.half_length + margin;
 }
 
+double bounding_radius(const BoltTarget& bolt) {
+  if (bolt.shape == config::ToleranceShape::Sphere) {
+    return bolt.radius;
+  }
+  return std::hypot(bolt.radius, bolt.half_length);
+}
+
 bool axis_within(const BoltTarget& bolt, const Eigen::Vector3d& tool_axis) {
   const double n = tool_axis.norm();
   if (!(n > 0.0)) {

@@ -35,7 +35,7 @@ Station unusual_station() {
   Station s;
   s.name = "line 3 \"left\" \\ Größe\tTab";
   s.gravity = 9.80665;
-  s.imu = {"/dev/serial/by-id/usb-GX2", 921600, "C2", 200.0, {0.5, 0.5, 0.5, 0.5},
+  s.imu = {"/dev/serial/by-id/usb-GX2", 921600, "C2", 200.0, 1200.0, {0.5, 0.5, 0.5, 0.5},
            {0.01, -0.02, 0.03}};
   s.calibration.accel_gain = {1.01, 0.99, 1.002};
   s.calibration.accel_bias = {0.05, -0.03, 0.1};

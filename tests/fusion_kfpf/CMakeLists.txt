@@ -3,5 +3,5 @@ fastrack_test(fusion_kfpf_tests
   LIBS fastrack_fusion)
 # Its own executable: it replaces the global operator new to count allocations.
 fastrack_test(fusion_kfpf_allocation_test
-  SOURCES kfpf_allocation_test.cpp
-  LIBS fastrack_fusion)
+  SOURCES kfpf_allocation_test.cpp ${FASTRACK_COUNTING_ALLOCATOR}
+  LIBS fastrack_fusion fastrack_test_support)

@@ -3,42 +3,9 @@
 #include "synthetic_motion.hpp"
 
 #include <fastrack/fusion/kfpf.hpp>
+#include <fastrack/testsupport/allocation_count.hpp>
 
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-// These replacements allocate with malloc, so free is the matching release; GCC at
-// -O1 inlines the pair and misreads it as a new/free mismatch.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace fastrack::fusion {
 namespace {
@@ -72,9 +39,9 @@ TEST(KfPfAllocation, NoAllocationPerSample) {
       }
     };
     feed(samples.imu.size() / 3); // through the rest and into the motion
-    const long before = g_allocations.load();
+    const long before = testsupport::allocations();
     feed(samples.imu.size()); // thousands of samples, dozens of windows
-    EXPECT_EQ(g_allocations.load() - before, 0) << n << " particles";
+    EXPECT_EQ(testsupport::allocations() - before, 0) << n << " particles";
     EXPECT_TRUE(tracker.state().valid);
     EXPECT_FALSE(tracker.state().stationary);
   }

@@ -2,33 +2,7 @@
 // while a whole cycle runs through the interlock.
 #include "interlock_fixture.hpp"
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-} // namespace
-
-void* operator new(std::size_t n) {
-  if (counting.load()) {
-    ++allocations;
-  }
-  if (void* p = std::malloc(n == 0 ? 1 : n)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-// These replacements allocate with malloc, so free is the matching release; GCC at
-// -O1 inlines the pair and misreads it as a new/free mismatch.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
+#include <fastrack/testsupport/allocation_count.hpp>
 
 namespace fastrack::interlock::testing {
 namespace {
@@ -51,7 +25,7 @@ TEST(InterlockAllocation, AWholeCycleAllocatesNothing) {
   std::vector<Event> seen;
   seen.reserve(1000);
 
-  counting = true;
+  const long before = testsupport::allocations();
   TimeNs t = 1'000'000'000;
   const auto step = [&] { return t += 10'000'000; };
   const auto keep = [&](std::span<const Event> e) {
@@ -76,9 +50,9 @@ TEST(InterlockAllocation, AWholeCycleAllocatesNothing) {
     keep(il.update_tool_result({step(), ++seq, true, 1, 1, c.torque_cnm, 300, c.pset}));
     (void)il.status();
   }
-  counting = false;
+  const long during = testsupport::allocations() - before;
 
-  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(during, 0);
   EXPECT_FALSE(il.status().cycle_active);
   const auto completed = std::count_if(
       seen.begin(), seen.end(), [](const Event& e) { return e.kind == EventKind::CycleCompleted; });

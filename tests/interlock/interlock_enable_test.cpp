@@ -71,8 +71,8 @@ const std::vector<Removal>& removals() {
   static const std::vector<Removal> r = {
       {"no cycle", [](InterlockTest& t) { t.command(OperatorCommand::CycleStop); },
        DisableReason::NoCycle},
-      {"tip outside",
-       [](InterlockTest& t) { t.track(t.at_point(t.bolt_pos(0) + Eigen::Vector3d(0.013, 0, 0))); },
+      {"tip outside", // beyond the 12 mm sphere and its 2 mm enable hysteresis
+       [](InterlockTest& t) { t.track(t.at_point(t.bolt_pos(0) + Eigen::Vector3d(0.0145, 0, 0))); },
        DisableReason::NotAtDueBolt},
       {"angle outside",
        [](InterlockTest& t) {

@@ -47,6 +47,32 @@ TEST_F(InterlockTest, FasteningJustAfterAResultIsNotABypass) {
   EXPECT_EQ(il.status().alarm, AlarmKind::None);
 }
 
+TEST_F(InterlockTest, FasteningDetectedLateAfterAShortRundownIsNotABypass) {
+  // A 0.3 s rundown: its result comes before the IMU's detector has seen enough of
+  // the vibration, which it reports a few hundred ms later (here 500 ms).
+  arm();
+  rundown(true);
+  for (int i = 0; i < 50; ++i) {
+    track(at(idx("B1")));
+  }
+  TrackState s = at(idx("B1"));
+  s.fastening = true;
+  track(s);
+  EXPECT_EQ(il.status().alarm, AlarmKind::None);
+  EXPECT_EQ(count(EventKind::Alarm), 0);
+}
+
+TEST_F(InterlockTest, FasteningLongAfterTheLastResultIsABypass) {
+  arm();
+  rundown(true);
+  leave(1100.0); // past InterlockParams::fastening_lag_ms
+  TrackState s = at(idx("B3"));
+  s.fastening = true;
+  track(s);
+  ASSERT_EQ(count(EventKind::Alarm), 1);
+  EXPECT_EQ(find(EventKind::Alarm)->alarm, AlarmKind::Bypass);
+}
+
 TEST_F(InterlockTest, RunningWhileDisabledIsAnAlarm) {
   track(away());
   command(OperatorCommand::CycleStart);

@@ -148,6 +148,13 @@ public: // the parameterised removals drive the fixture from outside
     result(ok);
   }
 
+  /// The operator takes the tool away for `ms` (default: past InterlockParams::departure_ms).
+  void leave(double ms = 700.0) {
+    for (double t = 0.0; t < ms; t += 10.0) {
+      track(away());
+    }
+  }
+
   /// Cycle by command, tool ready, Pset confirmed, tip at the due bolt: enabled.
   void arm() {
     track(away());

@@ -37,7 +37,7 @@ TEST_F(InterlockTest, DoneBoltIsBlockedWhenVisitedAgain) {
   rundown(true);
   track(at(idx("B1"))); // still there after the OK: same visit, no Blocked
   EXPECT_EQ(count(EventKind::Blocked), 0);
-  track(away());
+  leave(); // gone for longer than InterlockParams::departure_ms
   track(at(idx("B1")));
   ASSERT_EQ(count(EventKind::Blocked), 1);
   EXPECT_EQ(find(EventKind::Blocked)->bolt_at, idx("B1"));

@@ -81,8 +81,8 @@ TEST_F(InterlockTest, CylinderBoltEnablesWhereASphereWouldNot) {
   (void)cyl.update_pset_readback(r);
   (void)cyl.update_track(at_point(above), t0, fresh);
   EXPECT_TRUE(cyl.command().enable);
-  (void)cyl.update_track(at_point(bolt_pos(0) + Eigen::Vector3d(0.005, 0, 0)), t0, fresh);
-  EXPECT_FALSE(cyl.command().enable); // 5 mm radial > 4 mm
+  (void)cyl.update_track(at_point(bolt_pos(0) + Eigen::Vector3d(0.0065, 0, 0)), t0, fresh);
+  EXPECT_FALSE(cyl.command().enable); // 6.5 mm radial > 4 mm + the 2 mm enable hysteresis
   EXPECT_EQ(cyl.status().reason, DisableReason::NotAtDueBolt);
 }
 

@@ -37,11 +37,11 @@ config::ConfigError plan_error_of(const std::string& text) {
 }
 
 TEST(Scenario, BundledFilesLoadAndNameTheirStations) {
-  for (const char* name :
-       {"thesis_testbed.toml", "twelve_bolt_unknown_orientation.toml", "operator_errors.toml"}) {
+  for (const char* name : {"thesis_testbed.toml", "twelve_bolt_unknown_orientation.toml",
+                           "operator_errors.toml", "twelve_bolt_operator_errors.toml"}) {
     const Scenario sc = load_scenario(kSource / "tools/scenarios" / name);
     EXPECT_TRUE(std::filesystem::exists(sc.station)) << name << ": " << sc.station;
-    EXPECT_FALSE(sc.steps.empty()) << name;
+    EXPECT_EQ(sc.steps.empty(), sc.operator_errors.has_value()) << name;
   }
   EXPECT_EQ(
       load_scenario(kSource / "tools/scenarios/twelve_bolt_unknown_orientation.toml").tracker_init,

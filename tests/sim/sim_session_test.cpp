@@ -9,6 +9,7 @@
 #include <fastrack/session/imu_log.hpp>
 #include <fastrack/session/session_reader.hpp>
 #include <fastrack/session/station_geometry.hpp>
+#include <fastrack/sim/session_simulator.hpp>
 
 #include <gtest/gtest.h>
 
@@ -19,6 +20,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <sstream>
 
 namespace fastrack::sim::test {
 namespace {
@@ -220,6 +222,129 @@ TEST(SimSession, TruthLabelsTheInterlockDecisionOfEveryAttempt) {
   }
   EXPECT_EQ(states, (std::set<std::string>{"holder", "moving", "stationary", "fastening", "freerun",
                                            "shaking"}));
+}
+
+TEST(SimSession, CyclesNumberAttemptsOnWithTheToolInItsHolderBetween) {
+  TempDir dir;
+  SimulationOptions options;
+  options.scenario = kScenarios / "operator_errors.toml";
+  options.out = dir.path();
+  options.seed = 3;
+  options.cycles = 2;
+  const SimulationSummary summary = simulate_session(options);
+  ASSERT_EQ(summary.cycles.size(), 2U);
+  const LoadedSession s = load_session(dir.path());
+  const std::vector<Attempt> one = {
+      {"B1", true, true},   {"B1", false, false}, {"B5", false, false},
+      {"B4", true, true},   {"B4", true, true},   {"B5", true, true},
+      {"B7", false, false}, {"B6", true, true},   {"B8", false, false}};
+  std::vector<Attempt> two = one;
+  two.insert(two.end(), one.begin(), one.end());
+  EXPECT_EQ(attempts_of(s.truth), two); // numbered 1..18, one after the other
+
+  // From the last row of attempt 9 to the first of attempt 10 the tool goes home,
+  // rests in the holder, and comes out again.
+  std::size_t last9 = 0;
+  std::size_t first10 = 0;
+  for (std::size_t k = 0; k < s.truth.size(); ++k) {
+    const auto& a = s.truth[k].attempt;
+    last9 = a == 9 ? k : last9;
+    first10 = a == 10 && first10 == 0 ? k : first10;
+  }
+  std::size_t holder_run = 0;
+  std::size_t longest = 0;
+  for (std::size_t k = last9; k < first10; ++k) {
+    holder_run = s.truth[k].state == "holder" ? holder_run + 1 : 0;
+    longest = std::max(longest, holder_run);
+  }
+  EXPECT_GE(longest, 490U); // holder_end_s + holder_start_s = 5 s at 100 Hz
+
+  // attempts.csv: the same attempts, with their cycle and the contact's times.
+  std::istringstream csv(read_file(dir.path() / "attempts.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "attempt,cycle,bolt,kind,expect_enable,result,t_start,t_end");
+  std::map<int, std::pair<double, double>> contact; // attempt -> first, last truth t
+  for (const auto& row : s.truth) {
+    if (row.attempt) {
+      const double t = static_cast<double>(row.t) * 1e-9;
+      auto [it, fresh] = contact.try_emplace(*row.attempt, t, t);
+      it->second.second = t;
+    }
+  }
+  int n = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) {
+      f.push_back(x);
+    }
+    ASSERT_EQ(f.size(), 8U) << line;
+    const Attempt& expected = two[static_cast<std::size_t>(n)];
+    ++n;
+    EXPECT_EQ(std::stoi(f[0]), n);
+    EXPECT_EQ(std::stoi(f[1]), n <= 9 ? 1 : 2);
+    EXPECT_EQ(f[2], expected.bolt);
+    EXPECT_EQ(f[4], expected.expect ? "1" : "0");
+    const bool nok = n == 4 || n == 13; // the NOK at B4, each cycle
+    EXPECT_EQ(f[5], expected.expect ? (nok ? "nok" : "ok") : "") << line;
+    EXPECT_EQ(f[3], expected.expect ? "due"
+                                    : (f[2] == "B8" ? "outside" : (n % 9 == 2 ? "done" : "ahead")))
+        << line;
+    EXPECT_NEAR(std::stod(f[6]), contact[n].first, 0.011) << line;
+    EXPECT_NEAR(std::stod(f[7]), contact[n].second, 0.011) << line;
+  }
+  EXPECT_EQ(n, 18);
+}
+
+TEST(SimSession, TheSessionsScenarioIsEveryStepTakenAndReplansTheSession) {
+  // Drawn steps and two cycles: the session's scenario.toml lists every step, so
+  // the n-th fasten/attempt step is attempt n (with its result), and simulating
+  // that file with the same seed gives the same session, byte for byte.
+  TempDir dir;
+  SimulationOptions drawn;
+  drawn.scenario = kScenarios / "twelve_bolt_operator_errors.toml";
+  drawn.out = dir.path() / "drawn";
+  drawn.seed = 7;
+  drawn.cycles = 2;
+  const SimulationSummary a = simulate_session(drawn);
+  SimulationOptions again;
+  again.scenario = drawn.out / "scenario.toml";
+  again.out = dir.path() / "again";
+  again.seed = 7;
+  const SimulationSummary b = simulate_session(again);
+  EXPECT_EQ(a.attempts, b.attempts);
+  ASSERT_EQ(b.cycles.size(), 2U);
+  for (const char* f : {"imu.log", "can.log", "truth.csv", "attempts.csv"}) {
+    EXPECT_TRUE(read_file(drawn.out / f) == read_file(again.out / f)) << f;
+  }
+  const Scenario steps = load_scenario(drawn.out / "scenario.toml");
+  EXPECT_EQ(steps.cycles, 1);
+  EXPECT_FALSE(steps.operator_errors.has_value());
+  std::vector<std::string> results;
+  for (const ScenarioStep& s : steps.steps) {
+    if (s.action == StepAction::Fasten) {
+      results.push_back(s.result_ok ? "ok" : "nok");
+    } else if (s.action == StepAction::Attempt) {
+      results.emplace_back();
+    }
+  }
+  std::istringstream csv(read_file(drawn.out / "attempts.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::size_t n = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string x; std::getline(fields, x, ',');) {
+      f.push_back(x);
+    }
+    ASSERT_LT(n, results.size());
+    EXPECT_EQ(f.size() > 5 ? f[5] : "?", results[n]) << line;
+    ++n;
+  }
+  EXPECT_EQ(n, results.size());
+  EXPECT_EQ(static_cast<int>(n), a.attempts);
 }
 
 /// Rules 5-4..5-7: ‖a‖ > 20 m/s² peaks counted on the falling edge; three within 0.1 s.

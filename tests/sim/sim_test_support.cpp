@@ -9,24 +9,11 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
 
 namespace fastrack::sim::test {
-
-TempDir::TempDir() {
-  std::random_device rd;
-  const auto tag = std::to_string(::getpid()) + "-" + std::to_string(rd());
-  path_ = std::filesystem::temp_directory_path() / ("fastrack-sim-" + tag);
-  std::filesystem::create_directories(path_);
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  std::filesystem::remove_all(path_, ec);
-}
 
 int run(const std::string& command, std::string* output) {
   FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
@@ -44,10 +31,6 @@ int run(const std::string& command, std::string* output) {
     *output = text;
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::filesystem::path fastrack_binary() {
-  return std::filesystem::path(FASTRACK_BINARY_DIR) / "tools" / "fastrack";
 }
 
 std::filesystem::path source_dir() {
@@ -84,10 +67,7 @@ bool simulate_cli(const std::filesystem::path& scenario, const std::filesystem::
 }
 
 std::string read_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return testsupport::read_text(file);
 }
 
 LoadedSession load_session(const std::filesystem::path& dir) {

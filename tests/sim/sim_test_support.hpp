@@ -3,6 +3,8 @@
 #pragma once
 
 #include <fastrack/session/truth_csv.hpp>
+#include <fastrack/testsupport/child_process.hpp>
+#include <fastrack/testsupport/temp_dir.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -14,23 +16,17 @@
 
 namespace fastrack::sim::test {
 
-/// A fresh folder under the system temp dir, removed by the destructor.
-class TempDir {
+/// A fresh folder under the system temp dir, removed by the destructor (tests/support).
+class TempDir : public testsupport::TempDir {
 public:
-  TempDir();
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
-private:
-  std::filesystem::path path_;
+  TempDir()
+      : testsupport::TempDir("fastrack-sim") {}
 };
 
 /// Runs a command line; returns the exit status, stdout+stderr in `output`.
 int run(const std::string& command, std::string* output = nullptr);
 
-std::filesystem::path fastrack_binary();
+using testsupport::fastrack_binary;
 std::filesystem::path source_dir();
 /// simulate_session() in this process; fails the test (returns false) on an error.
 bool simulate(const std::filesystem::path& scenario, const std::filesystem::path& out,

@@ -1,8 +1,9 @@
 # Tool-controller driver tests over real transports: loopback TCP and a socat pty pair against
 # `fastrack toolsim`, and loopback TCP against an independent pymodbus 3.0.0 server.
-add_library(fastrack_toolctl_testing STATIC child_process.cpp)
-target_include_directories(fastrack_toolctl_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fastrack_toolctl_testing PRIVATE fastrack_build_flags)
+# child_process.hpp and toolsim_process.hpp: this area's helpers over tests/support.
+add_library(fastrack_toolctl_testing INTERFACE)
+target_include_directories(fastrack_toolctl_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fastrack_toolctl_testing INTERFACE fastrack_test_support)
 
 fastrack_test(toolctl_endpoint_test SOURCES endpoint_test.cpp LIBS fastrack_toolctl)
 fastrack_test(toolctl_toolsim_test SOURCES toolsim_cycle_test.cpp toolsim_rtu_test.cpp

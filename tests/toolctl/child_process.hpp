@@ -1,73 +1,43 @@
-// What the toolctl tests need around real processes: a temporary folder, a free TCP port,
-// a child with pipes on stdin/stdout that is always killed and reaped.
+// The toolctl tests' view of tests/support: their children (fastrack toolsim, socat, the
+// pymodbus peer) take control lines on stdin and answer on stdout.
 #pragma once
 
-#include <chrono>
+#include <fastrack/testsupport/child_process.hpp>
+#include <fastrack/testsupport/free_port.hpp>
+#include <fastrack/testsupport/temp_dir.hpp>
+
 #include <filesystem>
-#include <optional>
 #include <string>
-#include <sys/types.h>
+#include <utility>
 #include <vector>
 
 namespace fastrack::testing {
 
-/// A fresh folder under the system temp dir, removed with everything in it.
-class TempDir {
-public:
-  TempDir();
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
+using testsupport::eventually;
+using testsupport::free_tcp_port;
 
-private:
-  std::filesystem::path path_;
+class TempDir : public testsupport::TempDir {
+public:
+  TempDir()
+      : testsupport::TempDir("fastrack-toolctl") {}
 };
 
-/// A TCP port on 127.0.0.1 that was free a moment ago (bound to port 0, then released).
-int free_tcp_port();
-
-class ChildProcess {
+/// A child with stdin and stdout on pipes; stderr appended to `stderr_file` (or inherited).
+class ChildProcess : public testsupport::ChildProcess {
 public:
-  /// Starts argv[0] (a path) with stdin and stdout on pipes; stderr goes to `stderr_file`
-  /// (or is inherited if empty).
   explicit ChildProcess(std::vector<std::string> argv,
-                        const std::filesystem::path& stderr_file = {});
-  ~ChildProcess();
-  ChildProcess(const ChildProcess&) = delete;
-  ChildProcess& operator=(const ChildProcess&) = delete;
-
-  pid_t pid() const { return pid_; }
-  void write_line(const std::string& line);
-  /// The next stdout line, or nullopt if none arrived within `timeout` or the pipe closed.
-  std::optional<std::string> read_line(std::chrono::milliseconds timeout);
-  void signal(int sig);
-  /// Waits for the exit; the exit status as from waitpid, or nullopt after `timeout`.
-  std::optional<int> wait(std::chrono::milliseconds timeout);
-  /// SIGKILL and reap (what the destructor does if it still runs).
-  void kill();
+                        const std::filesystem::path& stderr_file = {})
+      : testsupport::ChildProcess(std::move(argv), stdio(stderr_file)) {}
 
 private:
-  pid_t pid_ = -1;
-  int stdin_fd_ = -1;
-  int stdout_fd_ = -1;
-  std::string buffer_;
-};
-
-/// Polls `done` every 10 ms until it returns true or `timeout` passes.
-template <class Predicate>
-bool eventually(Predicate done, std::chrono::milliseconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    if (done()) {
-      return true;
-    }
-    struct timespec ts {
-      0, 10'000'000
-    };
-    nanosleep(&ts, nullptr);
+  static testsupport::ChildStdio stdio(const std::filesystem::path& stderr_file) {
+    testsupport::ChildStdio s;
+    s.stdin_pipe = true;
+    s.stdout_pipe = true;
+    s.stderr_file = stderr_file;
+    s.stderr_append = true;
+    return s;
   }
-  return done();
-}
+};
 
 } // namespace fastrack::testing

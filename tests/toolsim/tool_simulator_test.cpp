@@ -156,7 +156,15 @@ TEST_F(ToolSimulatorTest, RundownOnlyWhileEnabledWritesTheResultBlock) {
   ASSERT_TRUE(eventually([&] { return sim->state().result_seq == 2; }, 5s));
   EXPECT_NE(client->inputs(0, 1)[0] & toolctl::status_bit::kLastOk, 0);
 
-  const auto lines = log();
+  // The change of TOOL_ENABLE has its own line; the rest are rundowns and refusals.
+  std::vector<std::string> lines;
+  std::vector<std::string> enables;
+  for (const auto& line : log()) {
+    (line.find("\"event\":\"enable\"") != std::string::npos ? enables : lines).push_back(line);
+  }
+  ASSERT_EQ(enables.size(), 1U);
+  EXPECT_NE(enables[0].find("\"on\":true,\"bolt_index\":0,\"pset\":7"), std::string::npos)
+      << enables[0];
   ASSERT_EQ(lines.size(), 5U);
   EXPECT_NE(lines[0].find("\"event\":\"refused\""), std::string::npos);
   EXPECT_NE(lines[0].find("\"reason\":\"not enabled\""), std::string::npos);
@@ -183,6 +191,41 @@ TEST_F(ToolSimulatorTest, WatchdogSilenceClearsEnable) {
   EXPECT_EQ(client->inputs(0, 1)[0] & toolctl::status_bit::kEnabledEcho, 0);
   EXPECT_EQ(sim->state().watchdog_timeouts, 1);
   EXPECT_FALSE(sim->trigger_attempt(true));
+  // The log has the enable and the watchdog's drop of it.
+  std::vector<std::string> enables;
+  for (const auto& line : log()) {
+    if (line.find("\"event\":\"enable\"") != std::string::npos) {
+      enables.push_back(line);
+    }
+  }
+  ASSERT_EQ(enables.size(), 2U);
+  EXPECT_NE(enables[0].find("\"on\":true"), std::string::npos);
+  EXPECT_NE(enables[1].find("\"on\":false"), std::string::npos);
+}
+
+TEST_F(ToolSimulatorTest, OffTheNetworkItDropsEveryConnectionAndListensAgainOnItsPort) {
+  start();
+  const auto port = sim->port();
+  ASSERT_EQ(client->write(4, 1), 1);
+  sim->set_down(true);
+  // The connection is closed and nobody listens: a request fails, a new client is refused.
+  EXPECT_TRUE(eventually([&] { return client->write(4, 2) == -1; }, 5s));
+  EXPECT_FALSE(Client(port).connected());
+  EXPECT_EQ(sim->state().clients, 0);
+  sim->set_down(false);
+  std::unique_ptr<Client> again;
+  ASSERT_TRUE(eventually(
+      [&] {
+        again = std::make_unique<Client>(port);
+        return again->connected();
+      },
+      5s));
+  EXPECT_EQ(again->write(4, 3), 1);
+  EXPECT_EQ(sim->port(), port);
+  sim->log_event("note", ",\"k\":1");
+  const auto lines = log();
+  ASSERT_FALSE(lines.empty());
+  EXPECT_NE(lines.back().find("\"event\":\"note\",\"k\":1}"), std::string::npos) << lines.back();
 }
 
 TEST_F(ToolSimulatorTest, DroppingEnableAbortsARundownAsNok) {

@@ -16,7 +16,7 @@ struct EvaluateArgs {
   std::vector<std::string> sessions;
   std::string tracker = "kfpf";
   int particles = 20;
-  std::string init = "truth";
+  std::string init = "station";
   std::uint64_t seed = 1;
   bool json = false;
   std::string trace;
@@ -24,6 +24,7 @@ struct EvaluateArgs {
 
 int run_evaluate(const EvaluateArgs& args) {
   static const std::map<std::string, evaluate::InitChoice> inits{
+      {"station", evaluate::InitChoice::Station},
       {"holder", evaluate::InitChoice::Holder},
       {"truth", evaluate::InitChoice::Truth},
       {"unknown", evaluate::InitChoice::Unknown}};
@@ -61,9 +62,10 @@ const RegisterSubcommand reg{
           ->capture_default_str()
           ->check(CLI::PositiveNumber);
       app.add_option("--init", args->init,
-                     "holder, truth (first valid truth orientation) or unknown")
+                     "station (holder where the station has one, else unknown), holder, "
+                     "truth (first valid truth orientation) or unknown")
           ->capture_default_str()
-          ->check(CLI::IsMember({"holder", "truth", "unknown"}));
+          ->check(CLI::IsMember({"station", "holder", "truth", "unknown"}));
       app.add_option("--seed", args->seed, "random seed of the particle filter")
           ->capture_default_str();
       app.add_flag("--json", args->json, "one JSON object per session");

@@ -3,12 +3,15 @@
 // --imu-link) that answers the host like the device, the CAN frames onto a unix: bus
 // (serve it with `fastrack vcan`), and optionally a simulated tool controller whose
 // trigger is pulled at the session's attempts. Run stationd with its SYNC producer off.
+// --fault KIND@T[+DUR] injects imu-stop, heartbeat-stop[:NODE], tpdo-stop or tool-down.
 #include "subcommand.hpp"
 
 #include <fastrack/replay/session_replay.hpp>
 
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace fastrack::tools {
 namespace {
@@ -26,8 +29,20 @@ std::function<int()> setup(CLI::App& app) {
   app.add_option("--imu-link", *imu_link, "symlink to create to the virtual 3DM-GX2's pty");
   app.add_option("--can", *can, "CAN endpoint to play can.log onto, e.g. unix:/tmp/can.sock");
   app.add_option("--tool", *tool,
-                 "serve a simulated tool controller here, e.g. tcp://127.0.0.1:1502");
-  app.add_option("--tool-log", *tool_log, "the simulated tool controller's rundown log");
+                 "serve a simulated tool controller here, e.g. tcp://127.0.0.1:1502; the "
+                 "operator's trigger is pulled at truth.csv's attempts, and a rundown that "
+                 "runs ends OK or NOK as the session's scenario.toml says for that fasten "
+                 "step (a recorded session without scenario.toml: every rundown OK)");
+  app.add_option("--tool-log", *tool_log,
+                 "the simulated tool controller's log (JSON lines: rundown, refused, enable, "
+                 "attempt, fault)");
+  auto faults = std::make_shared<std::vector<std::string>>();
+  app.add_option("--fault", *faults,
+                 "inject a fault, KIND@T[+DUR] (T, DUR: session seconds from the start of the "
+                 "replay; repeatable): imu-stop (the GX2 sends nothing), heartbeat-stop[:NODE] "
+                 "(0x700+node withheld; every node without NODE), tpdo-stop (position PDOs "
+                 "withheld), tool-down (the tool controller closes its socket and connections, "
+                 "listens again after DUR)");
   app.add_option("--speed", params->speed, "playback speed (1 = real time)")
       ->check(CLI::PositiveNumber);
   app.add_option("--linger", params->linger_s, "seconds kept open after the last record");
@@ -45,7 +60,11 @@ std::function<int()> setup(CLI::App& app) {
     if (!tool_log->empty()) {
       params->tool_log = *tool_log;
     }
-    const auto s = replay::run_session_replay(*params, std::cerr);
+    params->faults.clear();
+    for (const std::string& f : *faults) {
+      params->faults.push_back(replay::parse_fault(f));
+    }
+    const auto s = replay::run_session_replay(*params, std::cerr, std::cout);
     std::cout << "replay: " << s.packets_sent << " of " << s.packets_recorded
               << " IMU packets sent (" << s.packets_not_due
               << " fell due outside continuous mode), " << s.frames_sent << " of "

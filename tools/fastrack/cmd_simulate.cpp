@@ -31,8 +31,21 @@ int run_simulate(const sim::SimulationOptions& options) {
   std::printf("station %s, seed %llu%s\n", s.station_file.string().c_str(),
               static_cast<unsigned long long>(options.seed),
               options.ideal ? ", ideal sensors" : "");
-  std::printf("attempts %d, fastened: %s, open: %s\n", s.attempts, join(s.fastened).c_str(),
-              join(s.open).c_str());
+  if (s.cycles.size() == 1) {
+    std::printf("attempts %d, fastened: %s, open: %s\n", s.attempts,
+                join(s.cycles[0].fastened).c_str(), join(s.cycles[0].open).c_str());
+  } else {
+    std::size_t complete = 0;
+    for (const auto& c : s.cycles) {
+      complete += c.open.empty() ? 1U : 0U;
+    }
+    std::printf("%zu cycles (%zu complete), attempts %d\n", s.cycles.size(), complete, s.attempts);
+    for (std::size_t i = 0; i < s.cycles.size(); ++i) {
+      const auto& c = s.cycles[i];
+      std::printf("cycle %zu: attempts %d..%d, fastened: %s, open: %s\n", i + 1, c.first_attempt,
+                  c.first_attempt + c.attempts - 1, join(c.fastened).c_str(), join(c.open).c_str());
+    }
+  }
   std::printf("GX2 timer starts at %u, wraps at %.2f s; %llu gyro samples saturated; "
               "%llu TPDO2 missing\n",
               s.timer_start, s.timer_wrap_s, static_cast<unsigned long long>(s.saturated_samples),
@@ -56,9 +69,17 @@ const RegisterSubcommand reg{
           ->default_val(1);
       app.add_option("--out", options->out, "session folder to write")->required();
       app.add_flag("--ideal", options->ideal, "no sensor errors (physics checks)");
-      return [options, station]() {
+      auto cycles = std::make_shared<int>(0);
+      app.add_option("--cycles", *cycles,
+                     "repeat the scenario's cycle N times, the tool resting in its holder in "
+                     "between (default: the scenario's `cycles`, else 1)")
+          ->check(CLI::Range(1, 100000));
+      return [options, station, cycles]() {
         if (!station->empty()) {
           options->station = *station;
+        }
+        if (*cycles > 0) {
+          options->cycles = *cycles;
         }
         return run_simulate(*options);
       };

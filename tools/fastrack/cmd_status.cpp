@@ -95,7 +95,14 @@ int run_status(const StatusOptions& o) {
             << "balancer        valid " << field(reply, "balancer_valid") << ", last "
             << field(reply, "balancer_age_ms") << " ms ago\n"
             << "tool controller link " << field(reply, "tool_link_up") << ", last "
-            << field(reply, "tool_age_ms") << " ms ago\n";
+            << field(reply, "tool_age_ms") << " ms ago\n"
+            << "enable latency  n " << field(reply, "enable_latency_n") << ", median "
+            << field(reply, "enable_latency_median_ms") << " ms, p99 "
+            << field(reply, "enable_latency_p99_ms") << " ms, max "
+            << field(reply, "enable_latency_max_ms") << " ms (IMU packet -> enable request)\n";
+  if (const std::string scale = field(reply, "time_scale"); scale != "1" && scale != "?") {
+    std::cout << "clock           x" << scale << " (a replayed session: stationd --time-scale)\n";
+  }
   return 0;
 }
 

@@ -1,5 +1,7 @@
 #include <fastrack/config/station_model.hpp>
 
+#include <numbers>
+
 namespace fastrack::config {
 
 namespace {
@@ -21,6 +23,7 @@ fusion::StationModel to_station_model(const Station& station) {
   model.imu_to_tool = quaternion(station.imu.mounting);
   model.lever_arm = vector(station.imu.lever_arm);
   model.imu_rate_hz = station.imu.rate_hz;
+  model.gyro_range = station.imu.gyro_range_dps * std::numbers::pi / 180.0;
   model.position_max_error = station.balancer.max_error;
   model.position_period_s = station.balancer.sync_period_ms / 1000.0;
   if (station.tool.holder) {

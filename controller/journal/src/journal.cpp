@@ -49,6 +49,10 @@ Journal::Journal(const std::filesystem::path& path)
     }
     exec("PRAGMA foreign_keys=ON", "enabling foreign keys");
     exec("PRAGMA synchronous=NORMAL", "setting synchronous");
+    // The journal appends rows and reads only at start-up: a small page cache is enough,
+    // and it keeps stationd's resident size flat over a shift (SQLite's default cache
+    // of 2 MiB fills as the file grows, which a soak reads as growth).
+    exec("PRAGMA cache_size=-256", "setting the page cache size");
     create_or_check_schema();
     insert_fastening_ = std::make_unique<Statement>(
         db_,

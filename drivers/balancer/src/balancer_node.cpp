@@ -1,4 +1,5 @@
 #include <fastrack/balancer/balancer_node.hpp>
+#include <fastrack/protocol/host_clock.hpp>
 
 #include <boost/asio/post.hpp>
 
@@ -7,12 +8,6 @@
 
 namespace fastrack::balancer {
 namespace {
-
-TimeNs steady_now() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 constexpr std::uint32_t kNodeIdMask = 0x7F;
 constexpr std::uint32_t kFunctionMask = 0x780; ///< CiA 301 function code bits of an 11-bit id
@@ -64,7 +59,7 @@ void BalancerNode::start() {
   if (running_) {
     return;
   }
-  started_at_ = steady_now();
+  started_at_ = host_clock::now();
   open_endpoint(); // throws CanEndpointError: a wrong endpoint is a start-up error
   running_ = true;
   if (params_.sync_producer) {
@@ -98,11 +93,11 @@ void BalancerNode::open_endpoint() {
   endpoint->start([this](TimeNs t, const CanFrame& frame) { on_frame(t, frame); },
                   [this](const std::string& cause) { on_bus_error(cause); });
   endpoint_ = std::move(endpoint);
-  emit(BalancerEventKind::BusUp, steady_now(), steady_now(), params_.can);
+  emit(BalancerEventKind::BusUp, host_clock::now(), host_clock::now(), params_.can);
 }
 
 void BalancerNode::on_bus_error(const std::string& cause) {
-  const TimeNs now = steady_now();
+  const TimeNs now = host_clock::now();
   emit(BalancerEventKind::BusLost, now, now, cause);
   // Not destroyed inside its own completion handler: post the reset.
   boost::asio::post(io_, [this, alive = std::weak_ptr<int>(life_)] {
@@ -192,7 +187,7 @@ void BalancerNode::arm_sync() {
         if (ec || alive.expired() || !running_) {
           return;
         }
-        const TimeNs now = steady_now();
+        const TimeNs now = host_clock::now();
         if (endpoint_) {
           const CanFrame sync = protocol::make_sync();
           transmit(now, sync);
@@ -218,7 +213,7 @@ void BalancerNode::arm_check() {
         if (ec || alive.expired() || !running_) {
           return;
         }
-        evaluate(steady_now());
+        evaluate(host_clock::now());
         arm_check();
       });
 }

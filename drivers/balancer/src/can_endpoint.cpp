@@ -1,5 +1,6 @@
 // The transport-independent core of a CAN endpoint: one message = one struct can_frame.
 #include <fastrack/balancer/can_endpoint.hpp>
+#include <fastrack/protocol/host_clock.hpp>
 
 #include <boost/asio/error.hpp>
 
@@ -14,12 +15,6 @@ namespace {
 // A full send queue drops frames instead of growing: a CAN controller with full
 // mailboxes does the same, and a stalled peer must not exhaust memory.
 constexpr std::size_t kMaxQueuedFrames = 4096;
-
-TimeNs steady_now() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 } // namespace
 
@@ -75,7 +70,7 @@ void CanEndpoint::read_more() {
         }
         // This message, then any others already waiting (one wake-up per burst).
         for (;;) {
-          deliver(n, steady_now());
+          deliver(n, host_clock::now());
           if (alive.expired() || !socket_.is_open()) {
             return;
           }

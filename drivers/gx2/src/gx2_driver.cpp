@@ -1,5 +1,6 @@
 #include <fastrack/gx2/gx2_driver.hpp>
 #include <fastrack/gx2/serial_line.hpp>
+#include <fastrack/protocol/host_clock.hpp>
 
 #include <boost/asio/write.hpp>
 #include <boost/system/system_error.hpp>
@@ -11,12 +12,6 @@
 
 namespace fastrack::gx2 {
 namespace {
-
-TimeNs steady_now() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 std::string trim_right(std::string text) {
   while (!text.empty() && (text.back() == ' ' || text.back() == '\0')) {
@@ -227,7 +222,7 @@ void Gx2Driver::read_more() {
 }
 
 void Gx2Driver::on_bytes(std::size_t n) {
-  const TimeNs arrival = steady_now();
+  const TimeNs arrival = host_clock::now();
   const std::span<const std::uint8_t> chunk(rx_.data(), n);
   counters_.bytes_received += n;
   if (handlers_.on_rx_bytes) {
@@ -316,7 +311,9 @@ void Gx2Driver::arm_silence_watch() {
     }
     const auto limit =
         std::chrono::duration_cast<std::chrono::nanoseconds>(params_.silence_timeout);
-    if (steady_now() - last_sample_arrival_ >= limit.count()) {
+    // A transport timeout, like the timer that runs it: in real time even when a replay
+    // scales the host clock (the interlock's IMU staleness limit is the session-time one).
+    if (host_clock::to_real(host_clock::now() - last_sample_arrival_) >= limit) {
       lose(params_.port + ": no sample for " + std::to_string(params_.silence_timeout.count()) +
            " ms");
       return;
@@ -327,7 +324,7 @@ void Gx2Driver::arm_silence_watch() {
 
 void Gx2Driver::send(std::span<const std::uint8_t> bytes) {
   if (handlers_.on_tx_bytes) {
-    handlers_.on_tx_bytes(steady_now(), bytes);
+    handlers_.on_tx_bytes(host_clock::now(), bytes);
   }
   tx_queue_.emplace_back(bytes.begin(), bytes.end());
   if (!writing_) {
@@ -354,7 +351,7 @@ void Gx2Driver::write_next() {
 
 void Gx2Driver::emit(Gx2EventKind kind, std::string detail) {
   if (handlers_.on_event) {
-    handlers_.on_event(Gx2Event{kind, steady_now(), std::move(detail)});
+    handlers_.on_event(Gx2Event{kind, host_clock::now(), std::move(detail)});
   }
 }
 

@@ -3,6 +3,7 @@
 #include "register_link.hpp"
 #include "tool_session.hpp"
 
+#include <fastrack/protocol/host_clock.hpp>
 #include <fastrack/toolctl/register_map.hpp>
 #include <fastrack/toolctl/tool_controller.hpp>
 
@@ -22,9 +23,7 @@ ToolControllerParams params_from_station(const config::Station& station) {
 }
 
 TimeNs ToolController::now() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return host_clock::now();
 }
 
 ToolController::ToolController(ToolControllerParams params)
@@ -112,7 +111,8 @@ ToolController::Mailbox ToolController::take_mailbox() {
 }
 
 bool ToolController::wait_until(TimeNs deadline, std::optional<std::uint64_t> seen_generation) {
-  const auto until = std::chrono::steady_clock::time_point(std::chrono::nanoseconds(deadline));
+  // Deadlines are on the host clock; the condition variable waits on the steady clock.
+  const auto until = host_clock::to_steady(deadline);
   std::unique_lock lock(mutex_);
   wake_.wait_until(lock, until, [&] {
     return stopping_ || (seen_generation && mailbox_.generation != *seen_generation);

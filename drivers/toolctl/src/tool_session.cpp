@@ -76,6 +76,7 @@ void ToolSession::apply(const ToolController::Mailbox& mailbox, TimeNs now) {
   }
   const bool has_target = command.enable || command.bolt != kNoBolt || command.pset != 0;
   if (!has_target) {
+    read_back_ok_ = false; // the next target (the same one after a new cycle) is confirmed anew
     return;
   }
   if (want.pset < 0 || want.pset > 999) {

@@ -4,6 +4,7 @@
 #include <fastrack/config/station.hpp>
 #include <fastrack/config/station_model.hpp>
 #include <fastrack/evaluate/evaluation.hpp>
+#include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/protocol/gx2.hpp>
 #include <fastrack/session/session_error.hpp>
 #include <fastrack/session/session_reader.hpp>
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 #include <stdexcept>
 
 namespace fastrack::evaluate {
@@ -22,6 +24,8 @@ namespace {
 
 const char* init_name(InitChoice c) {
   switch (c) {
+  case InitChoice::Station:
+    return "station";
   case InitChoice::Holder:
     return "holder";
   case InitChoice::Truth:
@@ -71,6 +75,10 @@ public:
     const bool moving = row.state == "moving";
     if (row.orientation) {
       all_.add(now, row);
+      if (now.valid && fusion::orientation_error(now.orientation, *row.orientation).total >
+                           EvaluationReport::kWrongDeg * std::numbers::pi / 180.0) {
+        ++valid_wrong_;
+      }
       if (moving) {
         moving_.add(now, row);
         if (!t_motion_) {
@@ -104,6 +112,7 @@ public:
     r.sequence_truth = sequence_;
     r.tip_at_bolts = contacts_;
     r.attempts = attempts_;
+    r.valid_wrong_samples = valid_wrong_;
   }
 
 private:
@@ -165,6 +174,7 @@ private:
     a.tip_at_bolt = false;
     a.unambiguous = false;
     a.error_mm = 0.0;
+    a.track_valid = before.valid;
     if (b < 0) {
       return;
     }
@@ -211,6 +221,7 @@ private:
   std::vector<std::string> sequence_;
   std::vector<AttemptCheck> attempts_;
   bool attempt_rundown_seen_ = false;
+  long valid_wrong_ = 0;
 };
 
 void write_trace_row(std::ofstream& out, const TrackState& s, TimeNs t) {
@@ -238,11 +249,15 @@ EvaluationReport evaluate_session(const std::filesystem::path& dir,
   report.session = dir;
   report.tracker = options.tracker;
   report.particles = options.tracker == "kfpf" ? options.particles : 0;
-  report.init = init_name(options.init);
+  const InitChoice init_choice = options.init != InitChoice::Station ? options.init
+                                 : station.tool.holder               ? InitChoice::Holder
+                                                                     : InitChoice::Unknown;
+  report.init = init_name(init_choice);
   report.scored = files.truth_csv.has_value();
 
   fusion::TrackerInit init;
-  switch (options.init) {
+  switch (init_choice) {
+  case InitChoice::Station: // resolved above
   case InitChoice::Holder:
     init.mode = fusion::InitMode::Holder;
     break;
@@ -305,6 +320,9 @@ EvaluationReport evaluate_session(const std::filesystem::path& dir,
     tracker->update_imu(sample);
     busy += Clock::now() - t0;
     ++report.samples;
+    if (!tracker->state().valid) {
+      ++report.invalid_samples;
+    }
     tracker->take_events(events);
     for (const auto& e : events) {
       const auto index = static_cast<std::size_t>(e.fastening_index);

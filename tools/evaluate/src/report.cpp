@@ -88,8 +88,12 @@ void write_text(const EvaluationReport& r, std::ostream& out) {
   for (const auto& a : r.attempts) {
     out << "attempt " << a.attempt << " at " << (a.bolt.empty() ? "-" : a.bolt) << " t "
         << fixed(a.t, 2) << " s: tip " << (a.tip_at_bolt ? "at" : "NOT at") << " the bolt ("
-        << fixed(a.error_mm, 1) << " mm)" << (a.unambiguous ? ", unambiguous" : "") << "\n";
+        << fixed(a.error_mm, 1) << " mm)" << (a.unambiguous ? ", unambiguous" : "")
+        << (a.track_valid ? "" : ", track NOT valid") << "\n";
   }
+  out << "track not valid in " << r.invalid_samples << " of " << r.samples
+      << " IMU samples; valid but more than " << fixed(EvaluationReport::kWrongDeg, 0)
+      << " deg wrong in " << r.valid_wrong_samples << "\n";
 }
 
 void write_json(const EvaluationReport& r, std::ostream& out) {
@@ -97,7 +101,8 @@ void write_json(const EvaluationReport& r, std::ostream& out) {
       << ",\"tracker\":" << json_string(r.tracker) << ",\"particles\":" << r.particles
       << ",\"init\":" << json_string(r.init) << ",\"scored\":" << (r.scored ? "true" : "false")
       << ",\"samples\":" << r.samples << ",\"positions\":" << r.positions
-      << ",\"ns_per_sample\":" << fixed(r.ns_per_sample, 1);
+      << ",\"ns_per_sample\":" << fixed(r.ns_per_sample, 1)
+      << ",\"invalid_samples\":" << r.invalid_samples;
   if (r.scored) {
     out << ",\"scored_rule\":" << json_string(r.scored_rule)
         << ",\"scored_samples\":" << r.scored_samples
@@ -124,9 +129,10 @@ void write_json(const EvaluationReport& r, std::ostream& out) {
       out << (i ? "," : "") << "{\"attempt\":" << a.attempt << ",\"bolt\":" << json_string(a.bolt)
           << ",\"t\":" << fixed(a.t, 4) << ",\"tip_at_bolt\":" << (a.tip_at_bolt ? "true" : "false")
           << ",\"unambiguous\":" << (a.unambiguous ? "true" : "false")
+          << ",\"track_valid\":" << (a.track_valid ? "true" : "false")
           << ",\"err_mm\":" << fixed(a.error_mm, 2) << "}";
     }
-    out << "]";
+    out << "],\"valid_wrong_samples\":" << r.valid_wrong_samples;
   } else {
     out << ",\"sequence_identified\":" << json_list(r.sequence_identified);
   }

@@ -33,6 +33,15 @@ void CanPlayer::start() {
   arm();
 }
 
+int CanPlayer::withhold(FrameRule rule) {
+  rules_.emplace(next_rule_, std::move(rule));
+  return next_rule_++;
+}
+
+void CanPlayer::release(int rule) {
+  rules_.erase(rule);
+}
+
 void CanPlayer::arm() {
   if (done()) {
     return;
@@ -44,7 +53,14 @@ void CanPlayer::arm() {
     }
     const TimeNs now = clock_.session_now();
     while (!done() && frames_[next_].t <= now) {
-      endpoint_->send(frames_[next_++].frame);
+      const protocol::CanFrame& frame = frames_[next_++].frame;
+      const bool withheld = std::any_of(rules_.begin(), rules_.end(),
+                                        [&frame](const auto& rule) { return rule.second(frame); });
+      if (withheld) {
+        ++withheld_;
+        continue;
+      }
+      endpoint_->send(frame);
       ++sent_;
     }
     arm();

@@ -1,3 +1,5 @@
+#include "fault_injector.hpp"
+
 #include <fastrack/replay/can_player.hpp>
 #include <fastrack/replay/recorded_imu.hpp>
 #include <fastrack/replay/session_replay.hpp>
@@ -18,7 +20,8 @@
 
 namespace fastrack::replay {
 
-SessionReplaySummary run_session_replay(const SessionReplayParams& params, std::ostream& log) {
+SessionReplaySummary run_session_replay(const SessionReplayParams& params, std::ostream& log,
+                                        std::ostream& events) {
   if (!params.imu_link && !params.can && !params.tool) {
     throw std::invalid_argument("replay: nothing to play (give --imu-link, --can or --tool)");
   }
@@ -34,6 +37,10 @@ SessionReplaySummary run_session_replay(const SessionReplayParams& params, std::
   std::vector<RecordedAttempt> attempts;
   if (params.tool && files.truth_csv) {
     attempts = load_attempts(*files.truth_csv);
+    // A simulated session says how each rundown ends; a recorded one does not: OK.
+    if (files.scenario) {
+      apply_scenario_results(attempts, *files.scenario);
+    }
   }
 
   TimeNs first = std::numeric_limits<TimeNs>::max();
@@ -52,6 +59,7 @@ SessionReplaySummary run_session_replay(const SessionReplayParams& params, std::
   }
   for (const auto& a : attempts) {
     span_of(a.t);
+    span_of(a.t_end); // the attempt's summary is written when its window ends
   }
   if (first > last) {
     throw std::runtime_error("replay: " + params.session.string() + ": no records to play");
@@ -82,6 +90,9 @@ SessionReplaySummary run_session_replay(const SessionReplayParams& params, std::
     pulls = std::make_unique<ToolAttemptPlayer>(io, *tool, attempts, clock);
     pulls->start();
   }
+  FaultInjector faults(io, params.faults, FaultTargets{gx2.get(), can.get(), tool.get()}, clock,
+                       events);
+  faults.start();
 
   log << "replay: ready";
   if (gx2) {
@@ -91,7 +102,10 @@ SessionReplaySummary run_session_replay(const SessionReplayParams& params, std::
     log << ", can " << *params.can;
   }
   if (tool) {
-    log << ", tool " << tool->client_endpoint() << " (" << attempts.size() << " attempts)";
+    const auto nok = std::count_if(attempts.begin(), attempts.end(),
+                                   [](const RecordedAttempt& a) { return !a.ok; });
+    log << ", tool " << tool->client_endpoint() << " (" << attempts.size() << " attempts, " << nok
+        << " NOK from " << (files.scenario ? "scenario.toml" : "no scenario: all OK") << ")";
   }
   log << ", " << seconds(last - first) << " s at x" << params.speed << std::endl;
 
@@ -139,6 +153,7 @@ SessionReplaySummary run_session_replay(const SessionReplayParams& params, std::
     summary.rundowns = pulls->ran();
     tool->stop();
   }
+  summary.faults_applied = faults.applied();
   summary.session_s = seconds(last - first);
   summary.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

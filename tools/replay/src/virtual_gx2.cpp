@@ -233,6 +233,10 @@ void VirtualGx2::stream_due() {
   std::vector<std::uint8_t> out;
   while (next_ < packets.size() && packets[next_].t <= now) {
     const RecordedPacket& p = packets[next_++];
+    if (silent_) {
+      ++counters_.packets_silenced;
+      continue;
+    }
     if (continuous_ == p.bytes.front()) {
       out.insert(out.end(), p.bytes.begin(), p.bytes.end());
     } else if (continuous_ == gx2::AccelRate) {
@@ -304,6 +308,9 @@ std::uint32_t VirtualGx2::timer_now() {
 }
 
 void VirtualGx2::send(std::span<const std::uint8_t> bytes) {
+  if (silent_) {
+    return;
+  }
   if (tx_bytes_ + bytes.size() > kMaxPendingTx) {
     counters_.tx_dropped += bytes.size();
     return;

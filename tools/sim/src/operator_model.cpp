@@ -1,3 +1,4 @@
+#include <fastrack/sim/operator_errors.hpp>
 #include <fastrack/sim/operator_model.hpp>
 #include <fastrack/sim/random_streams.hpp>
 
@@ -30,7 +31,8 @@ public:
   Planner(const config::Station& station, const Scenario& scenario, std::uint64_t seed)
       : station_(station)
       , sc_(scenario)
-      , rng_(make_rng(seed, RandomStream::Plan)) {
+      , rng_(make_rng(seed, RandomStream::Plan))
+      , error_rng_(make_rng(seed, RandomStream::OperatorErrors)) {
     tip_offset_ = vec(station.tool.tip_offset);
     if (station.tool.holder) {
       holder_q_ = quat(station.tool.holder->quaternion);
@@ -54,24 +56,63 @@ public:
                                                     Eigen::Vector3d::UnitZ())) *
                holder_q_;
       in_holder_ = false;
+      begin_cycle(); // no holder to take it from: the session starts the cycle
       hold(sc_.op.holder_start_s, label("stationary"));
     } else {
       hold(sc_.op.holder_start_s, label("holder"));
     }
-    for (std::size_t i = 0; i < sc_.steps.size(); ++i) {
-      step(sc_.steps[i], static_cast<int>(i));
+    for (int c = 0; c < sc_.cycles; ++c) {
+      if (c > 0) {
+        ScenarioStep rest; // resting in the holder before the next cycle
+        rest.action = StepAction::Idle;
+        rest.duration = sc_.op.holder_start_s;
+        step(rest, 0);
+      }
+      if (sc_.operator_errors) {
+        const std::vector<ScenarioStep> drawn =
+            draw_operator_errors(station_, *sc_.operator_errors, error_rng_);
+        run_steps(drawn);
+      } else {
+        run_steps(sc_.steps);
+      }
+      if (!in_holder_) {
+        ScenarioStep back;
+        back.action = StepAction::Home;
+        back.duration = sc_.op.holder_end_s;
+        step(back, 0);
+      }
     }
-    if (!in_holder_) {
-      home(sc_.op.holder_end_s);
-    }
+    end_cycle();
     out_.attempts = attempt_;
-    for (std::size_t i = due_; i < sequence_.size(); ++i) {
-      out_.open.push_back(sequence_[i]);
-    }
     return std::move(out_);
   }
 
 private:
+  void run_steps(const std::vector<ScenarioStep>& steps) {
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      step(steps[i], static_cast<int>(i));
+    }
+  }
+
+  // The interlock starts a cycle when the tool leaves its holder and ends it when
+  // the tool is back: the due bolt follows the same rule here.
+  void begin_cycle() {
+    end_cycle();
+    in_cycle_ = true;
+    due_ = 0;
+    out_.cycles.emplace_back();
+  }
+  void end_cycle() {
+    if (!in_cycle_) {
+      return;
+    }
+    in_cycle_ = false;
+    CycleOutcome& c = out_.cycles.back();
+    for (std::size_t i = due_; i < sequence_.size(); ++i) {
+      c.open.push_back(sequence_[i]);
+    }
+  }
+
   double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
   double normal(double sigma) {
     if (sigma <= 0.0) {
@@ -107,6 +148,7 @@ private:
     }
     move_to(cur_p_ + Eigen::Vector3d(0, 0, kHolderLift), cur_q_, jitter(0.8, 0.1) / sc_.op.speed);
     in_holder_ = false;
+    begin_cycle();
   }
 
   /// A natural transit: time grows with distance and with the turn.
@@ -144,6 +186,7 @@ private:
   }
 
   void step(const ScenarioStep& s, int index) {
+    out_.steps.push_back(s);
     switch (s.action) {
     case StepAction::Fasten:
     case StepAction::Attempt:
@@ -169,6 +212,7 @@ private:
 
   void attempt(const ScenarioStep& s, int index) {
     const config::Bolt& b = bolt_of(s, index);
+    take_from_holder(); // a new cycle if the tool was in its holder: B1 is due again
     const bool due = due_ < sequence_.size() && sequence_[due_] == b.id;
     const std::string due_text =
         due_ < sequence_.size() ? sequence_[due_] + " is due" : "the sequence is complete";
@@ -194,6 +238,19 @@ private:
     contact.bolt = b.id;
     contact.attempt = ++attempt_;
     contact.expect_enable = due;
+    PlannedAttempt planned;
+    planned.attempt = attempt_;
+    planned.cycle = static_cast<int>(out_.cycles.size());
+    planned.bolt = b.id;
+    planned.kind = kind_at(b.id);
+    planned.expect_enable = due;
+    planned.result_ok = due && s.result_ok;
+    planned.t_start = out_.trajectory.duration();
+    CycleOutcome& cycle = out_.cycles.back();
+    if (cycle.first_attempt == 0) {
+      cycle.first_attempt = attempt_;
+    }
+    ++cycle.attempts;
     hold(jitter(sc_.op.settle_s, 0.2), contact);
     if (s.action == StepAction::Fasten) {
       SegmentLabel run = contact;
@@ -203,12 +260,14 @@ private:
       hold(rundown, run);
       hold(jitter(0.3, 0.2), contact);
       if (s.result_ok) {
-        out_.fastened.push_back(b.id);
+        cycle.fastened.push_back(b.id);
         ++due_;
       }
     } else {
       hold(s.duration.value_or(sc_.op.blocked_wait_s), contact);
     }
+    planned.t_end = out_.trajectory.duration();
+    out_.attempt_list.push_back(std::move(planned));
     move_to(p_lift, q, jitter(0.7, 0.15) / sc_.op.speed);
   }
 
@@ -268,12 +327,25 @@ private:
     transit(holder_p_ + Eigen::Vector3d(0, 0, kHolderLift), holder_q_);
     move_to(holder_p_, holder_q_, jitter(0.8, 0.1) / sc_.op.speed);
     in_holder_ = true;
+    end_cycle();
     hold(rest, label("holder"));
+  }
+
+  AttemptKind kind_at(const std::string& bolt) const {
+    const auto at = std::find(sequence_.begin(), sequence_.end(), bolt);
+    if (at == sequence_.end()) {
+      return AttemptKind::Outside;
+    }
+    const auto position = static_cast<std::size_t>(at - sequence_.begin());
+    return position < due_ ? AttemptKind::Done
+                           : (position == due_ ? AttemptKind::Due : AttemptKind::Ahead);
   }
 
   const config::Station& station_;
   const Scenario& sc_;
   std::mt19937_64 rng_;
+  std::mt19937_64 error_rng_;
+  bool in_cycle_ = false;
   Eigen::Vector3d tip_offset_;
   Eigen::Vector3d holder_p_;
   Eigen::Quaterniond holder_q_;
@@ -287,6 +359,20 @@ private:
 };
 
 } // namespace
+
+const char* kind_name(AttemptKind kind) {
+  switch (kind) {
+  case AttemptKind::Due:
+    return "due";
+  case AttemptKind::Done:
+    return "done";
+  case AttemptKind::Ahead:
+    return "ahead";
+  case AttemptKind::Outside:
+    return "outside";
+  }
+  return "?";
+}
 
 Eigen::Quaterniond orientation_at_bolt(const config::Bolt& bolt, const Vec3& standpoint,
                                        double yaw) {

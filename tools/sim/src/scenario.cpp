@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -61,6 +62,24 @@ public:
     get(key, out);
     if (!(out > 0.0)) {
       fail(key, "must be positive");
+    }
+  }
+  void get_count(std::string_view key, int& out, int min, int max) {
+    if (const toml::node* n = node(key)) {
+      const auto v = n->value_exact<std::int64_t>();
+      if (!v) {
+        fail(key, "expected an integer");
+      }
+      if (*v < min || *v > max) {
+        fail(key, "must be " + std::to_string(min) + ".." + std::to_string(max));
+      }
+      out = static_cast<int>(*v);
+    }
+  }
+  void get_probability(std::string_view key, double& out) {
+    get(key, out);
+    if (out < 0.0 || out > 1.0) {
+      fail(key, "a probability: 0..1");
     }
   }
   void get(std::string_view key, std::string& out) {
@@ -237,6 +256,8 @@ Scenario parse_scenario(std::string_view text, const std::string& name,
     sc.station = p.is_absolute() ? p : (folder / p).lexically_normal();
   }
   top.get("name", sc.name);
+  // 100000 cycles of the shortest scenario are days of session: enough for any soak.
+  top.get_count("cycles", sc.cycles, 1, 100000);
 
   auto section = [&](std::string_view key) -> const toml::table* {
     const toml::node* n = top.node(key);
@@ -343,9 +364,31 @@ Scenario parse_scenario(std::string_view text, const std::string& name,
     r.finish();
   }
 
+  if (const toml::table* t = section("operator_errors")) {
+    TableReader r(*t, "operator_errors", name);
+    OperatorErrorRates e;
+    e.line = line_of(*t);
+    r.get_probability("retry_done", e.retry_done);
+    r.get_probability("skip_ahead", e.skip_ahead);
+    r.get_probability("outside_sequence", e.outside_sequence);
+    r.get_probability("nok", e.nok);
+    r.get_probability("shake", e.shake);
+    r.get_probability("freerun", e.freerun);
+    r.finish();
+    sc.operator_errors = e;
+  }
+
   const toml::node* steps = top.node("step");
+  if (sc.operator_errors) {
+    if (steps) {
+      top.fail("step", "[operator_errors] draws the steps: leave out [[step]]");
+    }
+    top.finish();
+    return sc;
+  }
   if (!steps) {
-    throw ConfigError(name, 0, "step", "missing: a scenario needs at least one [[step]]");
+    throw ConfigError(name, 0, "step",
+                      "missing: a scenario needs at least one [[step]] (or [operator_errors])");
   }
   const toml::array* arr = steps->as_array();
   if (!arr || !arr->is_array_of_tables()) {

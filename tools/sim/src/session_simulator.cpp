@@ -256,6 +256,20 @@ void write_imu_and_truth(const SimulationOptions& options, const config::Station
   truth.flush();
 }
 
+void write_attempts(const std::filesystem::path& file, const PlannedSession& plan) {
+  std::ostringstream out;
+  out << "attempt,cycle,bolt,kind,expect_enable,result,t_start,t_end\n";
+  out.setf(std::ios::fixed);
+  out.precision(6);
+  const double epoch = static_cast<double>(kSessionEpochSeconds);
+  for (const PlannedAttempt& a : plan.attempt_list) {
+    out << a.attempt << ',' << a.cycle << ',' << a.bolt << ',' << kind_name(a.kind) << ','
+        << (a.expect_enable ? 1 : 0) << ',' << (a.expect_enable ? (a.result_ok ? "ok" : "nok") : "")
+        << ',' << epoch + a.t_start << ',' << epoch + a.t_end << '\n';
+  }
+  write_text(file, out.str());
+}
+
 } // namespace
 
 SimulationSummary simulate_session(const SimulationOptions& options) {
@@ -269,6 +283,13 @@ SimulationSummary simulate_session(const SimulationOptions& options) {
   if (options.ideal) {
     sc.make_ideal();
   }
+  if (options.cycles) {
+    if (*options.cycles < 1) {
+      throw config::ConfigError(options.scenario.string(), 0, "cycles",
+                                "--cycles must be at least 1");
+    }
+    sc.cycles = *options.cycles;
+  }
   const PlannedSession plan = plan_session(station, sc, options.seed);
 
   std::filesystem::create_directories(options.out);
@@ -276,14 +297,37 @@ SimulationSummary simulate_session(const SimulationOptions& options) {
   summary.station_file = station_file;
   summary.duration_s = plan.trajectory.duration();
   summary.attempts = plan.attempts;
-  summary.fastened = plan.fastened;
-  summary.open = plan.open;
+  summary.cycles = plan.cycles;
 
   write_text(options.out / "station.toml", config::format_station(station));
-  write_text(options.out / "scenario.toml",
-             "# Simulated by `fastrack simulate` with --seed " + std::to_string(options.seed) +
-                 (options.ideal ? " --ideal" : "") + " from " + options.scenario.string() +
-                 "; the station is this session's station.toml.\n" + read_text(options.scenario));
+  const std::string origin = "# Simulated by `fastrack simulate` with --seed " +
+                             std::to_string(options.seed) + (options.ideal ? " --ideal" : "") +
+                             " from " + options.scenario.string();
+  if (sc.cycles == 1 && !sc.operator_errors) {
+    // The steps in the file are what the operator did: the file itself, noted.
+    write_text(options.out / "scenario.toml",
+               origin + "; the station is this session's station.toml.\n" +
+                   read_text(options.scenario));
+  } else {
+    // Cycles or drawn steps: write out every step taken, so the n-th fasten or
+    // attempt step is attempt n and this file (with the seed) plans this session.
+    Scenario done = sc;
+    done.station = "station.toml";
+    done.cycles = 1;
+    done.operator_errors.reset();
+    done.steps = plan.steps;
+    std::string original;
+    std::istringstream lines(read_text(options.scenario));
+    for (std::string line; std::getline(lines, line);) {
+      original += "#   " + line + "\n";
+    }
+    write_text(options.out / "scenario.toml",
+               origin + (options.cycles ? " --cycles " + std::to_string(*options.cycles) : "") +
+                   ": every step the operator took, " + std::to_string(plan.cycles.size()) +
+                   " cycle(s) in a row. The scenario it was drawn from:\n" + original +
+                   format_scenario(done));
+  }
+  write_attempts(options.out / "attempts.csv", plan);
   write_imu_and_truth(options, station, sc, plan.trajectory, summary);
   write_can_log(options.out / "can.log", station, sc, plan.trajectory, options.seed, summary);
   return summary;

@@ -16,7 +16,8 @@ RundownLog::RundownLog(const std::filesystem::path& path) {
   }
 }
 
-void RundownLog::write(const std::string& event, const std::string& fields) {
+void RundownLog::write(std::string_view event, std::string_view fields) {
+  const std::lock_guard lock(mutex_);
   if (!out_.is_open()) {
     return;
   }
@@ -49,6 +50,11 @@ void RundownLog::refused(bool requested_ok, const std::string& reason, int bolt_
 void RundownLog::watchdog_timeout(std::uint16_t watchdog, bool was_running) {
   write("watchdog_timeout", ",\"watchdog\":" + std::to_string(watchdog) +
                                 ",\"was_running\":" + (was_running ? "true" : "false"));
+}
+
+void RundownLog::enable(bool on, int bolt_index, int pset) {
+  write("enable", std::string(",\"on\":") + (on ? "true" : "false") + ",\"bolt_index\":" +
+                      std::to_string(bolt_index) + ",\"pset\":" + std::to_string(pset));
 }
 
 } // namespace fastrack::toolsim

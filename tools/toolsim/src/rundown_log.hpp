@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <string>
+#include <string_view>
 
 namespace fastrack::toolsim {
 
@@ -27,9 +29,14 @@ public:
   void rundown(const RundownRecord& r);
   void refused(bool requested_ok, const std::string& reason, int bolt_index, int pset);
   void watchdog_timeout(std::uint16_t watchdog, bool was_running);
+  /// A change of TOOL_ENABLE as the controller sees it (a write, or its watchdog).
+  void enable(bool on, int bolt_index, int pset);
+  /// Any other line: `fields` is empty or starts with a comma (",\"k\":v,...").
+  /// Thread-safe, as every writer here: the replay adds its lines from its own thread.
+  void write(std::string_view event, std::string_view fields);
 
 private:
-  void write(const std::string& event, const std::string& fields);
+  std::mutex mutex_;
   std::ofstream out_;
 };
 

@@ -93,6 +93,9 @@ void ToolModel::after_request(TimeNs now) {
     enabled_at_ = now;
     scenario_attempted_ = false;
   }
+  if (enabled != was_enabled_) {
+    log_.enable(enabled, holding(m.hr_bolt_index), input(m.ir_pset_active));
+  }
   was_enabled_ = enabled;
   if (!enabled && running_) {
     finish_rundown(false, 2); // enable dropped: the tool stops, the rundown is NOK
@@ -108,6 +111,9 @@ void ToolModel::tick(TimeNs now) {
       ++watchdog_timeouts_;
       log_.watchdog_timeout(last_watchdog_, running_);
       set_coil(m.coil_tool_enable, false);
+      if (was_enabled_) {
+        log_.enable(false, holding(m.hr_bolt_index), input(m.ir_pset_active));
+      }
       was_enabled_ = false;
       if (running_) {
         finish_rundown(false, 2);

@@ -54,12 +54,12 @@ public:
         throw std::runtime_error("toolsim: listen on " + endpoint_.text + ": " +
                                  modbus_strerror(errno));
       }
-      sockaddr_storage addr{};
-      socklen_t len = sizeof addr;
-      if (::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&addr), &len) == 0) {
-        port_ = addr.ss_family == AF_INET6
-                    ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port)
-                    : ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port);
+      listen_len_ = sizeof listen_addr_;
+      if (::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&listen_addr_), &listen_len_) ==
+          0) {
+        port_ = listen_addr_.ss_family == AF_INET6
+                    ? ntohs(reinterpret_cast<sockaddr_in6*>(&listen_addr_)->sin6_port)
+                    : ntohs(reinterpret_cast<sockaddr_in*>(&listen_addr_)->sin_port);
       }
     } else if (modbus_connect(ctx_.get()) == -1) {
       throw std::runtime_error("toolsim: open " + endpoint_.device + ": " + modbus_strerror(errno));
@@ -79,6 +79,7 @@ public:
 
   void run() {
     while (!stopping_.load()) {
+      apply_down();
       fd_set readable;
       FD_ZERO(&readable);
       int max_fd = wake_[0];
@@ -86,8 +87,10 @@ public:
       const int line = endpoint_.transport == toolctl::Transport::Tcp
                            ? listen_fd_
                            : modbus_get_socket(ctx_.get());
-      FD_SET(line, &readable);
-      max_fd = std::max(max_fd, line);
+      if (line != -1) {
+        FD_SET(line, &readable);
+        max_fd = std::max(max_fd, line);
+      }
       for (int fd : clients_) {
         FD_SET(fd, &readable);
         max_fd = std::max(max_fd, fd);
@@ -112,7 +115,7 @@ public:
         }
         continue;
       }
-      if (FD_ISSET(listen_fd_, &readable)) {
+      if (listen_fd_ != -1 && FD_ISSET(listen_fd_, &readable)) {
         accept_client();
       }
       for (auto it = clients_.begin(); it != clients_.end();) {
@@ -133,9 +136,18 @@ public:
 
   void stop() {
     stopping_.store(true);
-    const char byte = 1;
-    [[maybe_unused]] const auto written = ::write(wake_[1], &byte, 1);
+    wake();
   }
+
+  void set_down(bool down) {
+    if (endpoint_.transport != toolctl::Transport::Tcp) {
+      throw std::logic_error("toolsim: only a tcp:// controller can go off the network");
+    }
+    want_down_.store(down);
+    wake();
+  }
+
+  void log_event(std::string_view event, std::string_view fields) { log_.write(event, fields); }
 
   std::uint16_t port() const { return port_; }
   const toolctl::Endpoint& endpoint() const { return endpoint_; }
@@ -154,6 +166,44 @@ public:
   }
 
 private:
+  void wake() {
+    const char byte = 1;
+    [[maybe_unused]] const auto written = ::write(wake_[1], &byte, 1);
+  }
+
+  // On the server's thread: off the network (listening socket and connections closed,
+  // as a controller that is switched off), or back on the port it had.
+  void apply_down() {
+    const bool down = want_down_.load();
+    if (down == is_down_) {
+      return;
+    }
+    is_down_ = down;
+    if (down) {
+      for (int fd : clients_) {
+        ::close(fd);
+      }
+      clients_.clear();
+      ::close(listen_fd_);
+      listen_fd_ = -1;
+      std::lock_guard lock(mutex_);
+      model_.set_clients(0);
+      return;
+    }
+    listen_fd_ = ::socket(listen_addr_.ss_family, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    const int one = 1;
+    ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    if (::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&listen_addr_), listen_len_) != 0 ||
+        ::listen(listen_fd_, params_.max_clients) != 0) {
+      log_.write("error", ",\"what\":\"listen again on port " + std::to_string(port_) + ": " +
+                              std::strerror(errno) + "\"");
+      ::close(listen_fd_);
+      listen_fd_ = -1;
+      is_down_ = true; // try again on the next turn of the loop
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+
   void accept_client() {
     const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
     if (fd == -1) {
@@ -207,7 +257,11 @@ private:
   ToolModel model_;
   toolctl::ModbusContext ctx_;
   int listen_fd_ = -1;
+  sockaddr_storage listen_addr_{};
+  socklen_t listen_len_ = 0;
   std::uint16_t port_ = 0;
+  std::atomic<bool> want_down_{false};
+  bool is_down_ = false; ///< the server thread's view of want_down_
   std::vector<int> clients_;
   int wake_[2] = {-1, -1};
   std::atomic<bool> stopping_{false};
@@ -259,6 +313,12 @@ void ToolSimulator::inject_fault(int error_code) {
 }
 ToolSimulatorState ToolSimulator::state() const {
   return server_->state();
+}
+void ToolSimulator::set_down(bool down) {
+  server_->set_down(down);
+}
+void ToolSimulator::log_event(std::string_view event, std::string_view fields) {
+  server_->log_event(event, fields);
 }
 
 } // namespace fastrack::toolsim

@@ -36,6 +36,9 @@ struct ImuConfig {
   int baud = 115200;
   std::string packet = "CB"; ///< "CB" (with magnetometer) or "C2"
   double rate_hz = 100.0;
+  /// Gyro full scale, °/s: the standard 3DM-GX2 is ±300 °/s (MicroStrain also sold
+  /// ±75 and ±1200 °/s parts). Readings at the range are clipped (fusion handles them).
+  double gyro_range_dps = 300.0;
   Quat mounting{1.0, 0.0, 0.0, 0.0}; ///< IMU frame -> tool frame
   Vec3 lever_arm{0.0, 0.0, 0.0};     ///< m, IMU position in the tool frame from the tracked point
 

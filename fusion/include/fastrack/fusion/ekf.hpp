@@ -6,6 +6,7 @@
 // a position update with every balancer sample.
 #pragma once
 
+#include <fastrack/fusion/holder_watch.hpp>
 #include <fastrack/fusion/tracker.hpp>
 
 #include <Eigen/Core>
@@ -69,6 +70,7 @@ private:
   TrackerInit init_;
   EkfState st_;
   TrackState out_;
+  HolderWatch holder_; ///< tool seated in its holder (§4.4.2): in_holder, re-anchoring
 };
 
 } // namespace fastrack::fusion

@@ -6,6 +6,7 @@
 // orientation at contact (§4, 5-19).
 #pragma once
 
+#include <fastrack/fusion/holder_watch.hpp>
 #include <fastrack/fusion/kfpf_params.hpp>
 #include <fastrack/fusion/kfpf_state.hpp>
 #include <fastrack/fusion/tracker.hpp>
@@ -51,6 +52,8 @@ private:
   void detect_stationary_imu(const Eigen::Vector3d& omega, const Eigen::Vector3d& force, TimeNs t);
   void publish(TimeNs t);
   double noise_scale() const;
+  bool track_saturation(const Eigen::Vector3d& raw_gyro);
+  void respread_after_saturation();
 
   StationModel station_;
   KfPfParams params_;
@@ -59,6 +62,7 @@ private:
   std::uint64_t seed_ = 1;
   TrackState out_;
   std::vector<BoltEvent> events_;
+  HolderWatch holder_; ///< tool seated in its holder (§4.4.2): in_holder, re-anchoring
 };
 
 } // namespace fastrack::fusion

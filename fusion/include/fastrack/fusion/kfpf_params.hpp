@@ -66,7 +66,45 @@ struct KfPfParams {
   double pep_limit_m = 0.035;     ///< drop a particle farther than this from its bolt (6-21, 6-22)
   double tape_pep_weight = 20.0;  ///< weight of PEP in TAPE (6-20)
   double respread_fraction = 0.1; ///< re-spread after a correction at 1/10 of the process noise
+  /// While a rundown is detected (Rules 5-4..5-7) the tool is held on the bolt:
+  /// ω ← 0, no accelerometer update, no window time, as at rest (choice: the gyro
+  /// and accelerometer see the motor's vibration, not the tool's motion).
+  bool hold_on_bolt = true;
+  /// The correction at a bolt (§4, 5-19) is a measurement, not a reset (choice,
+  /// beyond the thesis): its x-column comes from the balancer position, so it
+  /// carries the encoder error (up to MPSE / L'x ≈ 2.4° at 7 mm and 165 mm), and
+  /// it is blended into each particle with the Kalman gain
+  /// K = σ_pf² / (σ_pf² + σ_bolt²). σ_bolt = the per-axis encoder error
+  /// (position_max_error / √3) over L'x; σ_pf = the particles' spread, at least
+  /// this floor (rad), which stands for what a converged 20-particle cloud misses.
+  double orientation_sigma_floor = 0.006;
+  /// When the filter's orientation and the bolt's disagree by more than this many
+  /// σ of the two together, the filter is taken as wrong and the bolt's orientation
+  /// replaces it (K = 1, the thesis' full correction); also before the orientation
+  /// is known and for every multi-hypothesis pool.
+  double bolt_gate_sigmas = 3.0;
+  /// ≥ 0: use this gain at every bolt instead (1 = the thesis' full correction).
+  double bolt_gain_override = -1.0;
   AccelFasteningParams fastening; ///< Rules 5-4..5-7 (fusion-A's detector)
+
+  /// Gyro saturation (thesis Table 6-4; choice beyond it): a rate component at
+  /// this fraction of StationModel::gyro_range or more is clipped. The angle about
+  /// the clipped axis then falls short by up to saturation_rate_margin·range·T_clip.
+  /// When the rate is back in range the particles are spread over that bound about
+  /// the axis (360°/N apart when it is a full turn). Up to saturation_valid_max_rad
+  /// the track stays valid and the next window chooses; beyond it the track is not
+  /// valid from then on, the noise schedule of an unknown start runs again, the first
+  /// window is the unknown start's, and the track is valid again when a bolt
+  /// re-anchors it or after unknown_noise_settle_s of motion, not after one window.
+  double saturation_fraction = 0.99;
+  /// ...and the reading stays put (|Δ| within this fraction of it from the last
+  /// sample): a clipped output is flat, a real fast rate is not.
+  double saturation_flat_fraction = 1e-4;
+  /// The true rate while clipped is taken as at most (1 + this)·range: a hand flick
+  /// of the tool reaches about twice the GX2's ±300 °/s (choice).
+  double saturation_rate_margin = 1.0;
+  /// Clips whose bound stays within this (rad, ~6°) keep the track valid.
+  double saturation_valid_max_rad = 0.1;
 };
 
 /// Defaults for N particles: the unknown-start noise schedule interpolated

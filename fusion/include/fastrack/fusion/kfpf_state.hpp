@@ -78,12 +78,22 @@ struct KfPfState {
   Eigen::Vector3d quiet_position_mean{0, 0, 0};
   long quiet_position_n = 0;
   bool stationary = false;
+  bool on_bolt = false; ///< a rundown is on (KfPfParams::hold_on_bolt): ω held at 0
 
   double window_elapsed_s = 0.0;  ///< moving time in the current window
   double window_length_s = 1.0;   ///< ΔT_s of the current window
   double moving_time_s = 0.0;     ///< since initialisation, for the noise schedule
   std::size_t best = 0;           ///< particle with the highest weight at the last resampling
   bool orientation_known = false; ///< false until a window or a bolt fixed it (unknown init)
+
+  // Gyro saturation (KfPfParams::saturation_fraction).
+  bool saturated = false;                   ///< the latest sample was clipped
+  Eigen::Vector3d saturation_axis{0, 0, 0}; ///< Σ sign·axis of the clipped components, tool frame
+  long saturated_samples = 0;               ///< since the start
+  double saturated_time_s = 0.0;            ///< length of the current clipped run
+  Eigen::Vector3d previous_raw_gyro{0, 0, 0}; ///< the last reading, IMU frame
+  bool reacquiring = false;                   ///< re-spread after saturation, not yet re-anchored
+  double reacquire_start_s = 0.0;             ///< moving_time_s at the re-spread
 
   // Bolt identification (§3).
   std::vector<SequenceHypothesis> hypotheses; ///< one entry (empty) when unambiguous

@@ -31,6 +31,10 @@ struct StationModel {
   Eigen::Quaterniond imu_to_tool = Eigen::Quaterniond::Identity(); ///< IMU mounting
   Eigen::Vector3d lever_arm{0, 0, 0}; ///< IMU position from the tracked point, tool frame
   double imu_rate_hz = 100.0;
+  /// Gyro measurement range, rad/s per axis: ±300 °/s, the standard 3DM-GX2
+  /// (MicroStrain's data sheet also lists ±75 and ±1200 °/s parts). A reading at
+  /// the range is clipped: the true rate is at least that (thesis Table 6-4).
+  double gyro_range = 300.0 * 3.14159265358979323846 / 180.0;
   double position_max_error = 0.007; ///< MPSE, m (balancer worst case)
   double position_period_s = 0.01;   ///< balancer SYNC period
   std::optional<HolderModel> holder;

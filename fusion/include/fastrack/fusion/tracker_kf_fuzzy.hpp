@@ -11,6 +11,7 @@
 
 #include <fastrack/fusion/fastening_detector.hpp>
 #include <fastrack/fusion/gyro_calibration.hpp>
+#include <fastrack/fusion/holder_watch.hpp>
 #include <fastrack/fusion/stationary_detector_fuzzy.hpp>
 #include <fastrack/fusion/tracker.hpp>
 #include <fastrack/fusion/tracker_kf_fuzzy_bolt.hpp>
@@ -90,6 +91,7 @@ private:
   std::vector<bool> fastened_;
   TrackState out_;
   std::vector<BoltEvent> events_;
+  HolderWatch holder_; ///< tool seated in its holder (§4.4.2): in_holder, re-anchoring
 };
 
 /// For make_tracker ("kf-fuzzy").

@@ -27,6 +27,12 @@
 //     ConfigMismatch and ResultMissing (cleared by the reset itself).
 //   A Modbus error or a Pset mismatch also drops the Pset confirmation: the
 //   tool is enabled again only after a fresh readback of the due bolt.
+// Visits and hysteresis: Blocked is emitted once per visit at a bolt that is not
+// due; the bolt whose OK just advanced the sequence does not count as visited
+// anew until the tip has been away from it for departure_ms (the estimate swings
+// out and back as a rundown ends). Enable, once given at the due bolt, holds
+// until the tip is enable_exit_margin_m outside its shape (never reaching another
+// bolt's shape); it is given only inside the shape itself.
 // Alarms (NokLimit, Bypass, RunningDisabled) latch until AlarmAcknowledge;
 // acknowledging a NokLimit gives the same bolt a fresh set of retries.
 #pragma once
@@ -50,9 +56,25 @@ struct InterlockParams {
   double max_tip_sigma_m = 0.02;        ///< tracker diverged above this 1-σ tip uncertainty, m
   double live_hypothesis_weight = 1e-3; ///< hypotheses at or below this weight are dead
   double visit_exit_margin_m = 0.003;   ///< a visit at a bolt ends this far outside its shape, m
-  double disable_grace_ms = 300.0;      ///< RUNNING or an IMU fastening this soon after enable
-                                        ///< dropped is the end of the enabled rundown, not a bypass
-  double result_timeout_ms = 2000.0;    ///< RUNNING off without a result for this long: fault
+  /// Enable hysteresis: enabled at the due bolt, the tool stays enabled until the tip
+  /// is this far outside the bolt's shape (m); it is enabled only inside the shape
+  /// itself. Clamped to a quarter of the smallest gap between two bolts' shapes, so
+  /// the widened shape never reaches another bolt's.
+  double enable_exit_margin_m = 0.002;
+  /// After an OK, the tip has left the bolt just fastened only once it has been
+  /// outside that bolt's shape (+ visit_exit_margin_m) this long with no fastening
+  /// motion; until then a visit there is the same visit, not a Blocked try. (The
+  /// tracked tip swings out and back as a rundown's vibration ends.)
+  double departure_ms = 600.0;
+  double disable_grace_ms = 300.0;   ///< RUNNING or an IMU fastening this soon after enable
+                                     ///< dropped is the end of the enabled rundown, not a bypass
+  double result_timeout_ms = 2000.0; ///< RUNNING off without a result for this long: fault
+  /// The IMU's fastening detector confirms a rundown only after its window of
+  /// vibration (and the host's scheduling): a short rundown can end, result and all,
+  /// before it says so. A fastening it reports this soon after a result of a rundown
+  /// we enabled is that rundown, not a bypass (measured on the 12-bolt acceptance:
+  /// 0.1..0.35 s after a 0.3 s rundown's result; 1 s leaves room for a loaded host).
+  double fastening_lag_ms = 1000.0;
 };
 
 /// Everything a status page shows.
@@ -128,6 +150,7 @@ private:
   void request_pset();
   void end_rundown();
   void update_visit();
+  void update_departure(bool fastening);
   void merge_links(const LinkTimes& links);
   bool in_disable_grace() const;
   BoltIndex due_bolt() const;
@@ -142,6 +165,9 @@ private:
   TimeNs tool_stale_ns_ = 0;
   TimeNs grace_ns_ = 0;
   TimeNs result_timeout_ns_ = 0;
+  TimeNs departure_ns_ = 0;
+  TimeNs fastening_lag_ns_ = 0;
+  double enable_exit_margin_m_ = 0.0; ///< params_.enable_exit_margin_m, clamped
 
   // Cycle.
   bool cycle_active_ = false;
@@ -161,6 +187,7 @@ private:
   bool have_result_seq_ = false;
   std::uint32_t last_result_seq_ = 0;
   TimeNs modbus_error_at_ = kNever;
+  TimeNs last_result_at_ = kNever; ///< last result of a rundown we enabled
 
   // Output.
   ToolCommand command_;
@@ -181,6 +208,9 @@ private:
   bool hypotheses_agree_ = true;
   double confidence_ = 1.0; ///< weight share at the due bolt (else visit_)
   BoltIndex visit_ = kNoBolt;
+  /// The bolt whose OK advanced the sequence, while the tip has not yet left it.
+  BoltIndex settled_bolt_ = kNoBolt;
+  TimeNs settled_outside_since_ = kNever;
 
   LinkTimes links_;
   TimeNs now_ = kNever;

@@ -29,6 +29,9 @@ BoltTarget make_target(const config::Bolt& bolt);
 /// (used as hysteresis when deciding that a visit has ended).
 bool tip_inside(const BoltTarget& bolt, const Eigen::Vector3d& tip, double margin = 0.0);
 
+/// Radius of the smallest sphere around the bolt that holds its position shape, m.
+double bounding_radius(const BoltTarget& bolt);
+
 /// Tool axis within the angle tolerance of the bolt axis (direction matters:
 /// a tool pointing away from the bolt is not at it).
 bool axis_within(const BoltTarget& bolt, const Eigen::Vector3d& tool_axis);

@@ -14,12 +14,14 @@
 namespace fastrack::evaluate {
 
 /// `--init`: holder pose, first valid truth orientation, or unknown (tilt from gravity).
-enum class InitChoice { Holder, Truth, Unknown };
+/// How the tracker starts. `Station` is what a station does: from the holder pose
+/// where the station has a holder, else knowing nothing of the yaw.
+enum class InitChoice { Station, Holder, Truth, Unknown };
 
 struct EvaluationOptions {
   std::string tracker = "kfpf";
   int particles = 20;
-  InitChoice init = InitChoice::Truth;
+  InitChoice init = InitChoice::Station;
   std::uint64_t seed = 1;
   std::optional<std::filesystem::path> trace; ///< per-sample CSV, if wanted
   double settle_s = 10.0;                     ///< the "after the first N s of motion" figure
@@ -38,6 +40,7 @@ struct AttemptCheck {
   double t = 0.0;           ///< when the rundown began
   bool tip_at_bolt = false; ///< tracked tip inside the bolt's tolerance just before
   bool unambiguous = false; ///< every hypothesis put the tip at that bolt
+  bool track_valid = false; ///< the tracker called its state valid just before
   double error_mm = 0.0;
 };
 
@@ -63,6 +66,11 @@ struct EvaluationReport {
   std::vector<std::string> sequence_identified;
   bool sequence_correct = false;
   std::vector<AttemptCheck> attempts;
+  long invalid_samples = 0; ///< IMU samples whose state the tracker called not valid
+  /// Scored rows the tracker called valid with an orientation error above
+  /// kWrongDeg: a wrong state passed on as good, which the interlock would trust.
+  long valid_wrong_samples = 0;
+  static constexpr double kWrongDeg = 10.0;
 };
 
 /// Runs and scores; throws SessionError / ConfigError / std::invalid_argument with

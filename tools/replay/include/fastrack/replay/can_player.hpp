@@ -12,6 +12,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,7 +35,14 @@ public:
             const std::vector<RecordedFrame>& frames, const ReplayClock& clock);
   void start();
 
+  /// Frames for which `rule` is true are withheld (not sent, counted) until the rule is
+  /// removed: fault injection (a lost heartbeat, missing PDOs). Returns the rule's id.
+  using FrameRule = std::function<bool(const protocol::CanFrame&)>;
+  int withhold(FrameRule rule);
+  void release(int rule);
+
   std::uint64_t frames_sent() const { return sent_; }
+  std::uint64_t frames_withheld() const { return withheld_; }
   std::uint64_t frames_heard() const { return heard_; }
   /// Every frame handed to the bus (none still queued).
   bool done() const { return next_ >= frames_.size(); }
@@ -50,6 +59,9 @@ private:
   std::size_t next_ = 0;
   std::uint64_t sent_ = 0;
   std::uint64_t heard_ = 0;
+  std::uint64_t withheld_ = 0;
+  std::map<int, FrameRule> rules_;
+  int next_rule_ = 0;
   std::shared_ptr<int> life_ = std::make_shared<int>(0);
 };
 

@@ -4,12 +4,14 @@
 #pragma once
 
 #include <fastrack/fusion/types.hpp>
+#include <fastrack/replay/fault_plan.hpp>
 
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace fastrack::replay {
 
@@ -20,7 +22,8 @@ struct SessionReplayParams {
   std::optional<std::string> tool;               ///< tcp://127.0.0.1:PORT: run a tool simulator
   std::optional<std::filesystem::path> tool_log; ///< its rundown log (JSON lines)
   double speed = 1.0;
-  double linger_s = 0.2; ///< real time kept open after the last record (lets hosts read)
+  double linger_s = 0.2;         ///< real time kept open after the last record (lets hosts read)
+  std::vector<FaultSpec> faults; ///< injected on the replay clock
 };
 
 struct SessionReplaySummary {
@@ -32,12 +35,17 @@ struct SessionReplaySummary {
   std::uint64_t frames_dropped = 0; ///< the bus did not take them
   int attempts = 0;
   int rundowns = 0;
+  int faults_applied = 0; ///< fault begins and ends that happened
   double session_s = 0.0;
   double wall_s = 0.0;
 };
 
 /// Runs until the session is done (or SIGINT/SIGTERM); writes a "ready" line to `log`
-/// once the pty link and the bus connection exist. Throws on set-up errors.
-SessionReplaySummary run_session_replay(const SessionReplayParams& params, std::ostream& log);
+/// once the pty link and the bus connection exist, and one JSON line to `events` (and
+/// to the tool log) for each fault as it begins and ends:
+///   {"t":WALL,"event":"fault","kind":"imu-stop","phase":"begin"}
+/// Throws on set-up errors (std::invalid_argument for a fault the replay cannot apply).
+SessionReplaySummary run_session_replay(const SessionReplayParams& params, std::ostream& log,
+                                        std::ostream& events);
 
 } // namespace fastrack::replay

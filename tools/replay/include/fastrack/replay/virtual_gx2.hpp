@@ -48,7 +48,8 @@ public:
     std::uint64_t packets_streamed = 0;
     std::uint64_t packets_not_due = 0; ///< fell due while not in continuous mode
     std::uint64_t polled_replies = 0;
-    std::uint64_t tx_dropped = 0; ///< bytes dropped because the host does not read
+    std::uint64_t tx_dropped = 0;       ///< bytes dropped because the host does not read
+    std::uint64_t packets_silenced = 0; ///< fell due while silent (fault injection)
   };
 
   /// Opens the pty (raw) and points `link` at its slave; throws std::runtime_error.
@@ -63,6 +64,11 @@ public:
   const Counters& counters() const { return counters_; }
   const std::string& slave_name() const { return slave_name_; }
   std::uint8_t continuous() const { return continuous_; }
+  /// Silent: the device sends nothing at all (stream, echoes, replies) — a cut cable or
+  /// a dead device, for fault injection; on leaving it the stream goes on from the
+  /// packets due then (the ones that fell due while silent are lost).
+  void set_silent(bool silent) { silent_ = silent; }
+  bool silent() const { return silent_; }
 
 private:
   void read_more();
@@ -92,6 +98,7 @@ private:
   std::size_t tx_bytes_ = 0;
   bool writing_ = false;
   std::uint8_t continuous_ = 0;
+  bool silent_ = false;
   std::size_t next_ = 0;    ///< next packet to stream
   std::size_t current_ = 0; ///< cursor of current_index()
   std::uint64_t stream_token_ = 0;

@@ -10,7 +10,13 @@
 
 namespace fastrack::sim {
 
-enum class RandomStream : std::uint32_t { Plan = 1, Imu = 2, Balancer = 3, HostTiming = 4 };
+enum class RandomStream : std::uint32_t {
+  Plan = 1,
+  Imu = 2,
+  Balancer = 3,
+  HostTiming = 4,
+  OperatorErrors = 5, ///< the steps [operator_errors] draws, cycle by cycle
+};
 
 inline std::mt19937_64 make_rng(std::uint64_t seed, RandomStream stream) {
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),

@@ -86,12 +86,31 @@ struct MotorSignature {
   Vec3 earth_field{0.18, 0.0, -0.48}; ///< G, fixed frame
 };
 
+/// [operator_errors]: instead of fixed [[step]]s, each cycle's steps are drawn
+/// from these rates with the seed. Probabilities are per due bolt: before the
+/// operator fastens it, each error happens (or not) once, in a random order.
+struct OperatorErrorRates {
+  double retry_done = 0.0;       ///< a second try at a bolt already OK in this cycle
+  double skip_ahead = 0.0;       ///< a try at a later bolt of the sequence
+  double outside_sequence = 0.0; ///< a try at a bolt the sequence never names
+  double nok = 0.0;              ///< the rundown ends NOK and is retried (at most nok_retries)
+  double shake = 0.0;            ///< hand shaking (amplitude and frequency drawn)
+  double freerun = 0.0;          ///< the motor run in the air, above some bolt
+  int line = 0;                  ///< where the table starts in the file
+};
+
 struct Scenario {
   std::filesystem::path source;
   std::string name;
   std::filesystem::path station;      ///< resolved against the scenario's folder
   std::string tracker_init = "known"; ///< [tracker] init: "known" or "unknown" (for the tracker)
+  /// The steps of one cycle: from the tool taken out of its holder to its return.
+  /// Empty when operator_errors generates them.
   std::vector<ScenarioStep> steps;
+  std::optional<OperatorErrorRates> operator_errors;
+  /// `cycles = N`: the steps N times, the tool resting in its holder in between
+  /// (holder_end_s, then holder_start_s), attempts numbered on through the session.
+  int cycles = 1;
   ImuErrors imu;
   EncoderErrors encoder;
   SessionTiming timing;
@@ -108,5 +127,10 @@ Scenario parse_scenario(std::string_view text, const std::string& name,
                         const std::filesystem::path& folder);
 
 const char* action_name(StepAction action);
+
+/// The scenario as a TOML file parse_scenario() reads back to the same values
+/// (numbers in their shortest exact form): every setting, then `cycles` and
+/// [operator_errors] if set, then the steps.
+std::string format_scenario(const Scenario& scenario);
 
 } // namespace fastrack::sim

@@ -5,6 +5,7 @@
 
 #include <fastrack/config/station.hpp>
 #include <fastrack/sim/imu_model.hpp>
+#include <fastrack/sim/operator_model.hpp>
 #include <fastrack/sim/scenario.hpp>
 
 #include <cstdint>
@@ -23,7 +24,8 @@ struct SimulationOptions {
   std::optional<std::filesystem::path> station; ///< overrides the scenario's `station`
   std::filesystem::path out;
   std::uint64_t seed = 1;
-  bool ideal = false; ///< every sensor error off
+  bool ideal = false;        ///< every sensor error off
+  std::optional<int> cycles; ///< overrides the scenario's `cycles`
 };
 
 struct SimulationSummary {
@@ -37,13 +39,16 @@ struct SimulationSummary {
   double timer_wrap_s = 0.0;           ///< session time of the GX2 timer wrap
   std::uint64_t saturated_samples = 0; ///< gyro samples with an axis at the limit
   int attempts = 0;
-  std::vector<std::string> fastened;
-  std::vector<std::string> open;
+  std::vector<CycleOutcome> cycles;
   DrawnImuErrors imu_errors;
 };
 
 /// Writes the session into options.out (created if needed; existing session files
-/// are overwritten). Throws config::ConfigError for station and scenario errors.
+/// are overwritten): the wire.md §4 files plus attempts.csv, one row per attempt
+/// (`attempt,cycle,bolt,kind,expect_enable,result,t_start,t_end`: kind due, done,
+/// ahead or outside; result ok, nok or empty where the tool must not run; t on the
+/// logs' clock, s, the contact's first and last instant). Throws
+/// config::ConfigError for station and scenario errors.
 SimulationSummary simulate_session(const SimulationOptions& options);
 
 } // namespace fastrack::sim

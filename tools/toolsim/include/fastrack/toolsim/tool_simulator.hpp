@@ -9,6 +9,7 @@
 // logged as refused; a rundown keeps RUNNING for rundown_ms, then writes the result block,
 // increments RESULT_SEQ and sets LAST_OK/LAST_NOK; RESULT_ACK clears the pending result;
 // FAULT_RESET clears a fault; dropping enable during a rundown aborts it (NOK, ERROR_CODE 2).
+// The log has a line for every rundown, refusal, watchdog timeout and change of TOOL_ENABLE.
 // A Pset's own torque (TORQUE_TARGET 0) is, by this simulator's convention, Pset × 1 N·m.
 //
 //   ToolSimulator sim({.listen = "tcp://127.0.0.1:0", .log = dir / "tool.jsonl"});
@@ -85,6 +86,14 @@ public:
   /// The controller faults (FAULT set, ERROR_CODE = code) until FAULT_RESET. Thread-safe.
   void inject_fault(int error_code);
   ToolSimulatorState state() const;
+
+  /// The controller goes off the network (TCP only): it closes its listening socket and
+  /// every connection, and with `down` false listens again on the same port. Thread-safe;
+  /// takes effect on the server's thread within one tick. Throws std::logic_error for RTU.
+  void set_down(bool down);
+  /// One more line in the log (`fields` empty or ",\"key\":value,..."), with "t" and
+  /// "event" like the simulator's own. Thread-safe.
+  void log_event(std::string_view event, std::string_view fields);
 
   /// One control line: "attempt ok|nok", "fault CODE", "status"; returns the reply line
   /// (a JSON object). Throws std::invalid_argument on a malformed line.

@@ -1,4 +1,8 @@
-#include "host_clock.hpp"
+#include "recording_clock.hpp"
+
+#include <fastrack/protocol/host_clock.hpp>
+
+#include <chrono>
 
 namespace fastrack::controller {
 
@@ -6,7 +10,7 @@ RecordingClock::RecordingClock() {
   const TimeNs wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
                           std::chrono::system_clock::now().time_since_epoch())
                           .count();
-  offset_ = wall - steady_now();
+  offset_ = wall - host_clock::now();
 }
 
 } // namespace fastrack::controller

@@ -1,0 +1,13 @@
+# End-to-end tests: the whole station as separate processes over real transports —
+# fastrack simulate -> fastrack vcan (unix: CAN bus) + fastrack replay (virtual 3DM-GX2 on
+# a pty, CAN frames, virtual tool controller on loopback Modbus/TCP) -> stationd.
+# Their names start with E2e (ctest -R E2e).
+if(TARGET stationd AND TARGET fastrack)
+  fastrack_test(e2e_tests SOURCES station_stack.cpp json_lines.cpp operator_errors_test.cpp
+    sensor_fault_test.cpp tool_down_test.cpp restart_test.cpp
+    LIBS fastrack_test_support fastrack_replay fastrack_journal fastrack_session fastrack_config
+         SQLite::SQLite3)
+  target_compile_definitions(e2e_tests PRIVATE
+    E2E_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+  add_dependencies(e2e_tests fastrack stationd)
+endif()
