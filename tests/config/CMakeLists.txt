@@ -10,4 +10,4 @@ fastrack_test(config_test
     station_model_test.cpp
     fuzz_corpus_test.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/fuzz_station.cpp
-  LIBS fastrack_config fastrack_station_model)
+  LIBS fastrack_config fastrack_station_model fastrack_test_support)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <fastrack/config/station.hpp>
+#include <fastrack/testsupport/temp_dir.hpp>
 
 #include <filesystem>
 #include <optional>
@@ -27,16 +28,6 @@ std::string replaced(std::string text, std::string_view from, std::string_view t
 /// The ConfigError parse_station throws, or nothing when it accepts the text.
 std::optional<ConfigError> parse_error(std::string_view text, const std::string& name);
 
-class TempDir {
-public:
-  TempDir();
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
-private:
-  std::filesystem::path path_;
-};
+using testsupport::TempDir;
 
 } // namespace fastrack::config::test

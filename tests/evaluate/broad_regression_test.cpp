@@ -4,6 +4,7 @@
 // trace that `fastrack evaluate` writes; a session without truth.csv.
 #include <fastrack/evaluate/evaluation.hpp>
 #include <fastrack/evaluate/report.hpp>
+#include <fastrack/testsupport/temp_dir.hpp>
 
 #include <gtest/gtest.h>
 
@@ -46,26 +47,7 @@ const EvaluationReport& report(const fs::path& session, const std::string& track
   return it->second;
 }
 
-class TempDir {
-public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "fastrack-evaluate-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) {
-      throw std::runtime_error("mkdtemp failed");
-    }
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
-private:
-  fs::path path_;
-};
+using testsupport::TempDir;
 
 double json_number(const std::string& json, const std::string& key) {
   const auto at = json.find("\"" + key + "\":");

@@ -4,6 +4,7 @@
 // tools/acceptance/twelve-bolt-seeds (200 seeds) and testbed-tip-errors.
 #include <fastrack/evaluate/evaluation.hpp>
 #include <fastrack/sim/session_simulator.hpp>
+#include <fastrack/testsupport/temp_dir.hpp>
 
 #include <gtest/gtest.h>
 
@@ -19,26 +20,7 @@ namespace fs = std::filesystem;
 
 const fs::path kScenarios = fs::path(FASTRACK_SOURCE_DIR) / "tools" / "scenarios";
 
-class TempDir {
-public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "fastrack-simaccept-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) {
-      throw std::runtime_error("mkdtemp failed");
-    }
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
-private:
-  fs::path path_;
-};
+using testsupport::TempDir;
 
 fs::path simulate(const TempDir& dir, const std::string& scenario, std::uint64_t seed) {
   sim::SimulationOptions options;

@@ -251,57 +251,67 @@ TEST(ReplayCanFaults, HeartbeatAndPdoFramesAreWithheldForTheirWindow) {
   ASSERT_TRUE(testkit::wait_for_path(sock));
   boost::asio::io_context io;
   auto listener = balancer::open_can_endpoint(io, "unix:" + sock.string());
+  // Frames stamped on the wall clock, as the replay stamps its fault lines: the windows
+  // are judged against the replay's own begin/end lines, so a loaded machine that
+  // delays the replay's start or its frames shifts both sides alike.
+  const auto wall_now = [] {
+    return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+  };
   struct Seen {
     double t;
     std::uint32_t id;
   };
   std::vector<Seen> seen;
-  const auto t0 = std::chrono::steady_clock::now();
   listener->start(
       [&](TimeNs, const protocol::CanFrame& f) {
-        seen.push_back(
-            {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), f.id});
+        seen.push_back({wall_now(), f.id});
       },
       [](const std::string&) {});
   testkit::ChildProcess replay({"replay", session.string(), "--can", "unix:" + sock.string(),
                                 "--speed", "1", "--fault", "heartbeat-stop:0x12@1+1", "--fault",
                                 "tpdo-stop@2.5+1", "--linger", "0.1"},
                                dir / "replay.out", dir / "replay.err");
+  const auto fault_lines = [&] { return lines_with(dir / "replay.out", "\"event\":\"fault\""); };
+  // Until TPDO2 has been back for 0.6 s after the last fault ended.
+  double until = 0.0;
   ASSERT_TRUE(testkit::run_until(
       io,
       [&] {
-        return !seen.empty() &&
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() -
-                       seen.front().t >
-                   4.4;
+        if (until == 0.0 && fault_lines().size() == 4U) {
+          until = wall_now() + 0.6;
+        }
+        return until != 0.0 && wall_now() > until;
       },
       std::chrono::seconds(30)))
       << replay.stderr_text();
   replay.terminate();
   EXPECT_EQ(replay.wait(), 0);
-  const auto out = lines_with(dir / "replay.out", "\"event\":\"fault\"");
+  const auto out = fault_lines();
   ASSERT_EQ(out.size(), 4U);
   EXPECT_NE(out[0].find("\"kind\":\"heartbeat-stop\",\"phase\":\"begin\",\"node\":18"),
             std::string::npos)
       << out[0];
-  // Times from the first frame on the bus: the replay's clock starts with it (the first
-  // record of can.log), so the windows need no allowance for the replay's start-up.
-  ASSERT_FALSE(seen.empty());
-  const double start = seen.front().t;
+  const auto wall_of_line = [](const std::string& line) {
+    return std::stod(line.substr(line.find("\"t\":") + 4));
+  };
+  // out: heartbeat begin, heartbeat end, tpdo begin, tpdo end (in time order).
+  const double hb_begin = wall_of_line(out[0]), hb_end = wall_of_line(out[1]);
+  const double pdo_begin = wall_of_line(out[2]), pdo_end = wall_of_line(out[3]);
   const auto count = [&](double from, double to, auto match) {
-    return std::count_if(seen.begin(), seen.end(), [&](const Seen& s) {
-      return s.t - start >= from && s.t - start < to && match(s.id);
-    });
+    return std::count_if(seen.begin(), seen.end(),
+                         [&](const Seen& s) { return s.t >= from && s.t < to && match(s.id); });
   };
   const auto hb12 = [](std::uint32_t id) { return id == 0x712; };
   const auto hb11 = [](std::uint32_t id) { return id == 0x711; };
   const auto tpdo = [](std::uint32_t id) { return id > 0x280 && id <= 0x2FF; };
-  EXPECT_EQ(count(1.2, 1.9, hb12), 0) << "node 0x12's heartbeat withheld";
-  EXPECT_GT(count(1.2, 1.9, hb11), 0) << "node 0x11's heartbeat still sent";
-  EXPECT_GT(count(2.2, 2.5, hb12), 0) << "node 0x12's heartbeat back";
-  EXPECT_EQ(count(2.7, 3.4, tpdo), 0) << "no TPDO2 during tpdo-stop";
-  EXPECT_GT(count(2.7, 3.4, hb11), 0) << "heartbeats during tpdo-stop";
-  EXPECT_GT(count(3.7, 4.2, tpdo), 0) << "TPDO2 back";
+  // 0.1 s inside each window for frames already in flight when the line was written.
+  EXPECT_EQ(count(hb_begin + 0.1, hb_end - 0.1, hb12), 0) << "node 0x12's heartbeat withheld";
+  EXPECT_GT(count(hb_begin, hb_end, hb11), 0) << "node 0x11's heartbeat still sent";
+  EXPECT_GT(count(hb_end, pdo_begin, hb12), 0) << "node 0x12's heartbeat back";
+  EXPECT_EQ(count(pdo_begin + 0.1, pdo_end - 0.1, tpdo), 0) << "no TPDO2 during tpdo-stop";
+  EXPECT_GT(count(pdo_begin, pdo_end, hb11), 0) << "heartbeats during tpdo-stop";
+  EXPECT_GT(count(pdo_end, pdo_end + 0.6, tpdo), 0) << "TPDO2 back";
 }
 
 TEST(ReplayTool, AFaultForADeviceTheReplayDoesNotRunIsAnError) {

@@ -208,10 +208,12 @@ TEST_F(ToolSimulatorTest, OffTheNetworkItDropsEveryConnectionAndListensAgainOnIt
   const auto port = sim->port();
   ASSERT_EQ(client->write(4, 1), 1);
   sim->set_down(true);
-  // The connection is closed and nobody listens: a request fails, a new client is refused.
-  EXPECT_TRUE(eventually([&] { return client->write(4, 2) == -1; }, 5s));
-  EXPECT_FALSE(Client(port).connected());
-  EXPECT_EQ(sim->state().clients, 0);
+  // The connection is closed and nobody listens: a new client is refused, a request on the
+  // old connection fails. (set_down is carried out by the server's thread: wait for it; a
+  // request that merely timed out on a loaded machine proves nothing.)
+  EXPECT_TRUE(eventually([&] { return !Client(port).connected(); }, 5s));
+  EXPECT_TRUE(eventually([&] { return sim->state().clients == 0; }, 5s));
+  EXPECT_EQ(client->write(4, 2), -1);
   sim->set_down(false);
   std::unique_ptr<Client> again;
   ASSERT_TRUE(eventually(
