@@ -22,6 +22,13 @@ constexpr double kMaxStep = 0.1; ///< s: a longer gap between samples is a dropo
 constexpr double kKnockGapS = 0.1;
 /// rad²: a measurement's variance about an axis it says nothing about.
 constexpr double kNoHeadingVariance = 1e6;
+
+/// The rotation's angle about the fixed vertical (of a small-tilt rotation: its
+/// effect on the horizontal x axis).
+double heading_of(const Eigen::Quaterniond& d) {
+  const Eigen::Vector3d x = d * Eigen::Vector3d::UnitX();
+  return std::atan2(x.y(), x.x());
+}
 } // namespace
 
 void ParticleArrays::resize(std::size_t n) {
@@ -74,15 +81,16 @@ Eigen::Quaterniond ParticleArrays::mean_orientation(std::size_t centre) const {
 KfPf::KfPf(const StationModel& station, const KfPfParams& params, std::uint64_t seed)
     : station_(station)
     , params_(params)
-    , seed_(seed)
-    , holder_(station)
-    , refiner_(params.refiner) {
+    , refiner_(params.refiner)
+    , heading_check_(params.heading_check)
+    , magnetic_(params.magnetometer) {
   if (params_.particles < 1) {
     throw std::invalid_argument("kfpf: particles must be at least 1");
   }
   if (params_.window_s <= 0.0 || params_.first_window_unknown_s <= 0.0) {
     throw std::invalid_argument("kfpf: window lengths must be positive");
   }
+  st_.seed = seed;
   reset(TrackerInit{});
 }
 
@@ -92,39 +100,34 @@ Eigen::Quaterniond KfPf::particle(std::size_t i) const {
 }
 
 void KfPf::reset(const TrackerInit& init) {
-  init_ = init;
-  if (init_.mode == InitMode::Holder) {
+  TrackerInit resolved = init;
+  if (resolved.mode == InitMode::Holder) {
     if (!station_.holder) {
       throw std::invalid_argument("kfpf: --init holder needs a [tool] holder in the station");
     }
-    init_.orientation = station_.holder->orientation;
-    init_.position = station_.holder->tip - station_.holder->orientation * station_.tip_offset;
+    resolved.orientation = station_.holder->orientation;
+    resolved.position = station_.holder->tip - station_.holder->orientation * station_.tip_offset;
   }
   const auto n = static_cast<std::size_t>(params_.particles);
+  const std::uint64_t seed = st_.seed;
   st_ = KfPfState();
+  st_.seed = seed;
+  st_.init = resolved;
+  st_.holder = HolderWatch(station_);
+  st_.rundown = RundownArbiter(params_.rundown); // rundown hook (rundown_arbiter.hpp)
   st_.particles.resize(n);
   st_.scratch.resize(n);
   st_.noise.assign(3 * n, 0.0);
   st_.riccati.set_params(params_.position);
   st_.balancer_drift.reset(params_.balancer_drift, station_.position_max_error / std::sqrt(3.0),
                            station_.position_max_error);
-  st_.random.seed_with(seed_);
-  st_.fastening = AccelFasteningDetector(params_.fastening);
-  rundown_.reset(); // rundown hook (rundown_arbiter.hpp)
+  st_.random.seed_with(st_.seed);
   st_.hypotheses.assign(1, SequenceHypothesis{});
   st_.hypotheses.reserve(n + 1);
   st_.identified.reserve(station_.bolts.size() + 64);
-  events_.clear();
-  events_.reserve(16);
-  holder_.reset();
-  out_ = TrackState{};
-  out_.orientation = init_.orientation;
-  out_.hypotheses.reserve(n + 1);
-}
-
-void KfPf::set_seed(std::uint64_t seed) {
-  seed_ = seed;
-  st_.random.seed_with(seed);
+  st_.events.reserve(16);
+  st_.out.orientation = st_.init.orientation;
+  st_.out.hypotheses.reserve(n + 1);
 }
 
 double KfPf::noise_scale() const {
@@ -134,7 +137,7 @@ double KfPf::noise_scale() const {
   // Thesis §6.4.1: high initial noise decreasing monotonically to its final value;
   // the same schedule again from a re-spread after gyro saturation.
   double since = std::numeric_limits<double>::infinity();
-  if (init_.mode == InitMode::Unknown) {
+  if (st_.init.mode == InitMode::Unknown) {
     since = st_.moving_time_s;
   }
   if (st_.reacquiring) {
@@ -169,6 +172,7 @@ bool KfPf::track_saturation(const Eigen::Vector3d& raw_gyro) {
 }
 
 void KfPf::respread_after_saturation() {
+  HeadingConsistency::clear(st_.heading_check); // its sums were of the heading lost
   // The angle about the clipped axis fell short by an unknown amount, with the
   // sign of the clipped rate, at most (true rate − range)·T_clip: spread the
   // particles over [0, that bound] about the axis (360°/N apart, as (6-19), when
@@ -242,8 +246,9 @@ void KfPf::finish_initialisation() {
   // Rule 6-2: bias = mean rate of the rest.
   st_.gyro_bias = st_.gyro_sum / count;
   const Eigen::Vector3d mean_force = st_.accel_sum / count;
-  const bool unknown = init_.mode == InitMode::Unknown;
-  draw_particles(init_.orientation, unknown ? 0.0 : params_.known_init_sigma, unknown, mean_force);
+  const bool unknown = st_.init.mode == InitMode::Unknown;
+  draw_particles(st_.init.orientation, unknown ? 0.0 : params_.known_init_sigma, unknown,
+                 mean_force);
   auto& ps = st_.particles;
   // The rest ended with a disturbance that was the motion's start: its turn.
   for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -253,7 +258,7 @@ void KfPf::finish_initialisation() {
     ps.q[2][i] = q.y();
     ps.q[3][i] = q.z();
   }
-  Eigen::Vector3d p0 = init_.position.value_or(Eigen::Vector3d::Zero());
+  Eigen::Vector3d p0 = st_.init.position.value_or(Eigen::Vector3d::Zero());
   if (st_.have_position) {
     p0 = corrected_reading(st_); // the first rest may have been in the holder
   }
@@ -274,7 +279,7 @@ void KfPf::finish_initialisation() {
   st_.phase = KfPfPhase::Tracking;
   if (!unknown && params_.refiner.enabled) {
     const double s = params_.known_init_sigma;
-    refiner_.seed(st_.refiner, init_.orientation * st_.disturbance_turn,
+    refiner_.seed(st_.refiner, st_.init.orientation * st_.disturbance_turn,
                   s * s * Eigen::Matrix3d::Identity(), p0, Eigen::Vector3d::Zero(), st_.gyro_bias,
                   false);
   }
@@ -300,6 +305,47 @@ void KfPf::heading_observed() {
   st_.unobserved_s = 0.0;
   st_.reobserved_s = 0.0;
   st_.heading_unobserved = false;
+}
+
+double KfPf::correct_heading(double correction, double sigma, double cloud_gain) {
+  double applied = 0.0;
+  if (st_.refiner.engaged) {
+    // A measurement of the heading only: the tilt's variance is "unknown".
+    const Eigen::Quaterniond turn(Eigen::AngleAxisd(correction, Eigen::Vector3d::UnitZ()));
+    const Eigen::Matrix3d r =
+        Eigen::Vector3d(kNoHeadingVariance, kNoHeadingVariance, sigma * sigma).asDiagonal();
+    const Eigen::Quaterniond before = st_.refiner.q;
+    refiner_.update_attitude(st_.refiner, turn * st_.refiner.q, r);
+    applied = heading_of(st_.refiner.q * before.conjugate());
+  }
+  // The cloud: the correction measured against the refiner's heading, taken to the
+  // cloud's mean, a share of it (a complementary pull: in rotation without
+  // translation the windows carry nothing of the heading).
+  double cloud_correction = correction;
+  if (st_.refiner.engaged) {
+    cloud_correction +=
+        heading_of(st_.refiner.q * st_.particles.mean_orientation(st_.best).conjugate()) - applied;
+  }
+  rotate_cloud(cloud_gain * cloud_correction);
+  return st_.refiner.engaged ? applied : cloud_gain * correction;
+}
+
+void KfPf::rotate_cloud(double angle) {
+  const double half = 0.5 * std::remainder(angle, 2.0 * std::numbers::pi);
+  const double c = std::cos(half);
+  const double sn = std::sin(half);
+  auto& q = st_.particles.q;
+  for (std::size_t i = 0; i < st_.particles.size(); ++i) {
+    // Rz ⊗ q_i, Rz = (cos, 0, 0, sin) of the half angle.
+    const double w = q[0][i];
+    const double x = q[1][i];
+    const double y = q[2][i];
+    const double z = q[3][i];
+    q[0][i] = c * w - sn * z;
+    q[1][i] = c * x - sn * y;
+    q[2][i] = c * y + sn * x;
+    q[3][i] = c * z + sn * w;
+  }
 }
 
 void KfPf::measure_cloud() {
@@ -607,12 +653,46 @@ bool KfPf::check_contradiction(double min_innovation) {
   st_.contradiction += alpha * (nis - st_.contradiction);
   // Only a cloud that claims to know its orientation, in one pool: an unknown
   // start's first window is choosing, and bolt hypotheses are resolved by bolts.
-  if (!st_.orientation_known || st_.hypotheses.size() > 1 ||
-      st_.contradiction <= params_.contradiction_nis) {
+  if (!st_.orientation_known || st_.hypotheses.size() > 1) {
+    return false;
+  }
+  // The balancer's horizontal acceleration turned far from the tracked one: a
+  // wrong heading, whatever the noise (heading_consistency.hpp).
+  if (heading_check_.contradicted(st_.heading_check)) {
+    // Measured, not only refuted: the cloud is turned onto the balancer's heading
+    // and the refiner starts again from it (a re-spread would choose among 20
+    // headings by windows that a strong vibration makes poor judges).
+    rotate_cloud(heading_check_.heading_error(st_.heading_check));
+    st_.heading_anchored = false;
+    seed_refiner_from_cloud(true);
+    HeadingConsistency::clear(st_.heading_check);
+    st_.contradiction = 0.0;
+    ++st_.respreads;
+    return true;
+  }
+  if (st_.contradiction <= params_.contradiction_nis) {
     return false;
   }
   respread_heading();
   return true;
+}
+
+void KfPf::apply_heading_check(double window_s) {
+  auto& hc = st_.heading_check;
+  if (!st_.orientation_known || st_.hypotheses.size() > 1 || !heading_check_.measures(hc)) {
+    return;
+  }
+  // Each window end reuses the pairs of the last memory_s: the variance is taken
+  // that many times larger, so the evidence counts about once.
+  const double reuse = std::max(1.0, params_.heading_check.memory_s / window_s);
+  const double sigma = heading_check_.heading_sigma(hc) * std::sqrt(reuse);
+  const double gain = std::min(1.0, window_s / std::max(params_.heading_pull_time_s, 1e-9));
+  const double applied = correct_heading(heading_check_.heading_error(hc), sigma, gain);
+  HeadingConsistency::turned(hc, applied);
+}
+
+Eigen::Quaterniond KfPf::heading_reference() const {
+  return st_.refiner.engaged ? st_.refiner.q : particle(st_.best);
 }
 
 void KfPf::respread_heading() {
@@ -646,16 +726,20 @@ void KfPf::respread_heading() {
   st_.heading_anchored = false;
   st_.refiner.engaged = false; // seeded again once the cloud has chosen
   st_.contradiction = 0.0;
+  HeadingConsistency::clear(st_.heading_check);
   ++st_.respreads;
 }
 
 void KfPf::end_window() {
+  const double ended_length_s = st_.window_length_s;
+  const Eigen::Quaterniond reference_before = heading_reference();
   auto& ps = st_.particles;
   auto& next = st_.scratch;
   const std::size_t n = ps.size();
   if (check_contradiction(*std::min_element(ps.innovation.begin(), ps.innovation.end()))) {
     return;
   }
+
   st_.tip_spread_m2 = tip_spread();
   std::size_t new_best = 0;
   double best_pool_tape = 0.0;
@@ -689,7 +773,8 @@ void KfPf::end_window() {
       }
       const double scale = 1.0 / (2.0 * st_.innovation_variance * params_.innovation_temperature);
       for (std::size_t i = begin; i < end; ++i) {
-        ps.weight[i] = std::exp(-(ps.innovation[i] - min_nis) * scale);
+        // The prior weight (kept since the last resampling) times the likelihood.
+        ps.weight[i] *= std::exp(-(ps.innovation[i] - min_nis) * scale);
         total += ps.weight[i];
       }
     } else {
@@ -698,23 +783,55 @@ void KfPf::end_window() {
           std::max((sum_ape / count - min_ape) / 3.0, params_.likelihood_sigma_floor_m);
       for (std::size_t i = begin; i < end; ++i) {
         const double d = ps.ape[i] - min_ape;
-        ps.weight[i] = sigma > 0.0 ? std::exp(-d * d / (2.0 * sigma * sigma)) : 1.0;
+        ps.weight[i] *= sigma > 0.0 ? std::exp(-d * d / (2.0 * sigma * sigma)) : 1.0;
         total += ps.weight[i];
       }
     }
+    const double pool_mass = count / static_cast<double>(n);
+    double sum_squares = 0.0;
+    for (std::size_t i = begin; i < end; ++i) {
+      sum_squares += ps.weight[i] * ps.weight[i];
+    }
+    // Effective sample size (Σw)²/Σw² (Kong, Liu & Wong 1994): while the weights
+    // stay even, resampling would only throw diversity away; the particles keep
+    // their weights and the window's likelihood multiplies them.
+    const double ess = sum_squares > 0.0 ? total * total / sum_squares : 0.0;
+    if (total > 0.0 && std::isfinite(total) && ess >= params_.resample_ess_fraction * count) {
+      for (std::size_t j = begin; j < end; ++j) {
+        next.copy_from(ps, j, j);
+        next.weight[j] = ps.weight[j] / total * pool_mass;
+        if (j == argmin) {
+          const double pool_tape = ps.tape[argmin];
+          if (!have_best || pool_tape < best_pool_tape) {
+            have_best = true;
+            best_pool_tape = pool_tape;
+            new_best = j;
+          }
+        }
+      }
+      begin = end;
+      continue;
+    }
+    if (!(total > 0.0) || !std::isfinite(total)) {
+      // Every prior weight underflowed: the window's likelihood alone.
+      total = static_cast<double>(end - begin);
+      std::fill(ps.weight.begin() + static_cast<std::ptrdiff_t>(begin),
+                ps.weight.begin() + static_cast<std::ptrdiff_t>(end), 1.0);
+    }
+    ++st_.resamplings;
     // Systematic resampling within [begin, end).
     const double step = total / count;
     double u = st_.random.uniform() * step;
     double cumulative = ps.weight[begin];
     std::size_t from = begin;
     bool best_copied = false;
-    double tape_sum = 0.0;
     for (std::size_t j = begin; j < end; ++j) {
       while (cumulative < u && from + 1 < end) {
         ++from;
         cumulative += ps.weight[from];
       }
       next.copy_from(ps, from, j);
+      next.weight[j] = pool_mass / count;
       if (from == argmin && !best_copied) {
         best_copied = true;
         const double pool_tape = ps.tape[argmin];
@@ -724,15 +841,12 @@ void KfPf::end_window() {
           new_best = j;
         }
       }
-      tape_sum += ps.tape[from];
       u += step;
     }
-    (void)tape_sum;
     begin = end;
   }
   std::swap(st_.particles, st_.scratch);
   auto& fresh = st_.particles;
-  const double w0 = 1.0 / static_cast<double>(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double norm = std::sqrt(fresh.q[0][i] * fresh.q[0][i] + fresh.q[1][i] * fresh.q[1][i] +
                                   fresh.q[2][i] * fresh.q[2][i] + fresh.q[3][i] * fresh.q[3][i]);
@@ -743,7 +857,6 @@ void KfPf::end_window() {
     fresh.tape[i] += fresh.ape[i];
     fresh.ape[i] = 0.0;
     fresh.innovation[i] = 0.0;
-    fresh.weight[i] = w0;
   }
   for (std::size_t c = 0; c < 3; ++c) {
     std::copy(fresh.p[c].begin(), fresh.p[c].end(), fresh.pc[c].begin());
@@ -761,6 +874,11 @@ void KfPf::end_window() {
   }
   st_.orientation_known = !st_.reacquiring;
   check_refiner();
+  // The window's end may have chosen another best particle, engaged or re-seeded the
+  // refiner: the heading check's sums turn with the output they measure.
+  HeadingConsistency::turned(st_.heading_check,
+                             heading_of(heading_reference() * reference_before.conjugate()));
+  apply_heading_check(ended_length_s);
 }
 
 void KfPf::update_imu(const ImuSample& sample) {
@@ -780,10 +898,10 @@ void KfPf::update_imu(const ImuSample& sample) {
   detect_stationary_imu(gyro - st_.gyro_bias, force, sample.t);
   // Tool in its holder (§4.4.2): seated ends a cycle, taken out starts one.
   const bool anchor =
-      holder_.update(kfpf_holder_inputs(st_, gyro - st_.gyro_bias, force, sample.t));
+      st_.holder.update(kfpf_holder_inputs(st_, gyro - st_.gyro_bias, force, sample.t));
   // Rundown hook: the tool controller's events, else the IMU (rundown_arbiter.hpp).
-  rundown_.update_imu(sample.t, force, gyro);
-  bool fastening_now = rundown_.onset();
+  st_.rundown.update_imu(sample.t, force, gyro);
+  bool fastening_now = st_.rundown.onset();
 
   if (st_.phase == KfPfPhase::Uninitialised) {
     const bool bias_time = seconds(sample.t - st_.t_first) < params_.bias_time_s;
@@ -829,10 +947,11 @@ void KfPf::update_imu(const ImuSample& sample) {
     st_.pending_fastening = false;
   }
   if (anchor) {
-    anchor_particles(st_, holder_, station_, params_); // (4-30): heading known again
+    anchor_particles(st_, st_.holder, station_, params_); // (4-30): heading known again
     st_.reacquiring = false; // the seat re-anchors a heading lost to gyro saturation too
     seed_refiner_from_cloud(true);
     heading_observed();
+    HeadingConsistency::clear(st_.heading_check);
   }
 
   // Gyro saturation: not valid while clipped, re-spread when back in range.
@@ -885,7 +1004,7 @@ void KfPf::update_imu(const ImuSample& sample) {
     st_.fastening_at_bolt = !st_.candidates.empty();
   }
   st_.on_bolt =
-      params_.hold_on_bolt && rundown_.active() && st_.have_position && st_.fastening_at_bolt;
+      params_.hold_on_bolt && st_.rundown.active() && st_.have_position && st_.fastening_at_bolt;
   if (st_.stationary || st_.on_bolt) {
     omega.setZero(); // Rule 6-4
   }
@@ -899,6 +1018,37 @@ void KfPf::update_imu(const ImuSample& sample) {
   // ringing is not a track.
   refiner_.predict(st_.refiner, gyro, measured_force, station_.gravity, dt,
                    st_.stationary || st_.on_bolt, !st_.on_bolt);
+  {
+    // Against the output's orientation, or the window's first particle while the
+    // cloud is still choosing (it measures that particle's heading error, and so the
+    // heading itself).
+    const Eigen::Quaterniond q = heading_reference();
+    heading_check_.add_acceleration(
+        st_.heading_check, q * measured_force - Eigen::Vector3d(0.0, 0.0, station_.gravity),
+        sample.t, dt);
+  }
+  if (st_.orientation_known) {
+    const Eigen::Quaterniond q = heading_reference();
+    if (sample.has_mag && params_.magnetometer.enabled) {
+      if (st_.heading_anchored) {
+        magnetic_.learn(st_.magnetometer); // the field's reference, once
+      }
+      // Where the balancer sees the heading (horizontal acceleration), it is the
+      // better judge: a field near steel or a motor's magnet is disturbed in ways
+      // the norm and dip do not always show (BROAD 26, a vibrating phone: 0.80° →
+      // 4.6° with the field used throughout).
+      const auto correction =
+          magnetic_.add(st_.magnetometer, q, station_.imu_to_tool * sample.mag, dt);
+      if (correction && !heading_check_.judged(st_.heading_check)) {
+        const double gain = std::min(1.0, params_.magnetometer.period_s /
+                                              std::max(params_.heading_pull_time_s, 1e-9));
+        const double applied =
+            correct_heading(*correction, params_.magnetometer.heading_sigma_rad, gain);
+        HeadingConsistency::turned(st_.heading_check, applied);
+        heading_observed(); // the field has seen the heading
+      }
+    }
+  }
   if (!st_.stationary && !st_.on_bolt && (st_.imu_moving || st_.translating)) {
     st_.window_elapsed_s += dt;
     st_.moving_time_s += dt;
@@ -908,13 +1058,14 @@ void KfPf::update_imu(const ImuSample& sample) {
     end_window();
   }
   if (fastening_now && st_.have_position) {
-    const std::size_t before = events_.size();
-    identify_fastened_bolt(st_, station_, params_, sample.t, events_,
-                           rundown_.enabled_bolt()); // rundown hook: the enabled bolt as prior
-    if (events_.size() > before && events_.back().bolt != kNoBolt) {
+    const std::size_t before = st_.events.size();
+    identify_fastened_bolt(st_, station_, params_, sample.t, st_.events,
+                           st_.rundown.enabled_bolt()); // rundown hook: the enabled bolt as prior
+    if (st_.events.size() > before && st_.events.back().bolt != kNoBolt) {
       // The bolt fixed the cloud (§4): the refiner starts again from it.
       seed_refiner_from_cloud(true);
       heading_observed();
+      HeadingConsistency::clear(st_.heading_check);
     }
   }
   publish(sample.t);
@@ -924,7 +1075,7 @@ void KfPf::update_position(const PositionSample& sample) {
   if (!sample.valid) {
     return;
   }
-  rundown_.update_position(sample.t, sample.p); // rundown hook
+  st_.rundown.update_position(sample.t, sample.p); // rundown hook
   // Rule 6-4 (position part): still within the sensor's error of its mean.
   if (st_.quiet_position_n > 0 &&
       (sample.p - st_.quiet_position_mean).cwiseAbs().maxCoeff() >= params_.still_position_error) {
@@ -959,13 +1110,14 @@ void KfPf::update_position(const PositionSample& sample) {
   st_.t_last_position = sample.t;
   if (st_.balancer_drift.active()) {
     // Held on a bolt through a rundown the tool is at rest too (hold_on_bolt).
-    track_balancer_drift(st_, station_, holder_, sample.p, st_.stationary || st_.on_bolt,
+    track_balancer_drift(st_, station_, st_.holder, sample.p, st_.stationary || st_.on_bolt,
                          reading_dt);
   }
   if (st_.phase != KfPfPhase::Tracking) {
     return;
   }
   const Eigen::Vector3d reading = corrected_reading(st_);
+  heading_check_.add_position(st_.heading_check, reading, sample.t);
   const double dt = std::clamp(seconds(sample.t - st_.t_kf), 0.0, kMaxStep);
   st_.riccati.predict(dt);
   predict_means(dt);
@@ -996,15 +1148,15 @@ void KfPf::update_position(const PositionSample& sample) {
 }
 
 void KfPf::publish(TimeNs t) {
-  out_.t = t;
-  out_.in_holder = holder_.seated();
-  out_.stationary = st_.stationary;
-  out_.fastening = rundown_.active(); // rundown hook
+  st_.out.t = t;
+  st_.out.in_holder = st_.holder.seated();
+  st_.out.stationary = st_.stationary;
+  st_.out.fastening = st_.rundown.active(); // rundown hook
   if (st_.phase != KfPfPhase::Tracking) {
-    out_.valid = false;
+    st_.out.valid = false;
     if (st_.have_position) {
-      out_.position = st_.last_position;
-      out_.tip = out_.position + out_.orientation * station_.tip_offset;
+      st_.out.position = st_.last_position;
+      st_.out.tip = st_.out.position + st_.out.orientation * station_.tip_offset;
     }
     return;
   }
@@ -1025,25 +1177,25 @@ void KfPf::publish(TimeNs t) {
     q = st_.refiner.q;
     p = st_.refiner.p;
   }
-  out_.orientation = q;
-  out_.position = p;
-  out_.tip = p + q * station_.tip_offset;
-  out_.tool_axis = q * Eigen::Vector3d::UnitZ();
-  out_.valid = st_.orientation_known && !st_.heading_unobserved;
-  out_.heading_unobserved = st_.orientation_known && st_.heading_unobserved;
-  out_.tip_sigma = std::sqrt(st_.tip_spread_m2 + st_.riccati.covariance()(0, 0));
-  describe_hypotheses(st_, station_, out_);
+  st_.out.orientation = q;
+  st_.out.position = p;
+  st_.out.tip = p + q * station_.tip_offset;
+  st_.out.tool_axis = q * Eigen::Vector3d::UnitZ();
+  st_.out.valid = st_.orientation_known && !st_.heading_unobserved;
+  st_.out.heading_unobserved = st_.orientation_known && st_.heading_unobserved;
+  st_.out.tip_sigma = std::sqrt(st_.tip_spread_m2 + st_.riccati.covariance()(0, 0));
+  describe_hypotheses(st_, station_, st_.out);
 }
 
 void KfPf::update_tool(const ToolRunEvent& event) {
-  rundown_.update_tool(event); // rundown hook
+  st_.rundown.update_tool(event); // rundown hook
 }
 
 void KfPf::take_events(std::vector<BoltEvent>& out) {
-  for (auto& e : events_) {
+  for (auto& e : st_.events) {
     out.push_back(std::move(e));
   }
-  events_.clear();
+  st_.events.clear();
 }
 
 } // namespace fastrack::fusion

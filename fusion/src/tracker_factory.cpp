@@ -25,7 +25,9 @@ std::unique_ptr<Tracker> make_tracker(std::string_view name, const StationModel&
       throw std::invalid_argument("kfpf: --particles must be at least 1, got " +
                                   std::to_string(options.particles));
     }
-    return std::make_unique<KfPf>(station, kfpf_params_for(options.particles), options.seed);
+    KfPfParams params = kfpf_params_for(options.particles);
+    params.magnetometer.enabled = options.use_magnetometer;
+    return std::make_unique<KfPf>(station, params, options.seed);
   }
   if (name == "ekf") {
     return std::make_unique<Ekf>(station, EkfParams{});

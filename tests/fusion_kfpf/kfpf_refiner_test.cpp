@@ -163,5 +163,32 @@ TEST(KfPfRefiner, SetStateRestoresTheRefinerWithTheFilter) {
   EXPECT_TRUE(tracker.filter_state().refiner.cov.isApprox(saved.refiner.cov));
 }
 
+TEST(KfPfState, SetStateMakesAnotherTrackerContinueExactlyAsTheFirst) {
+  // The state is complete: a tracker made with another seed and started otherwise
+  // continues, from the first's state, sample for sample as the first does (the
+  // random source, the init, the holder watch, the rundown arbiter and the pending
+  // events are all in KfPfState).
+  const test::SyntheticMotion m;
+  const auto samples = test::make_samples(m, 12.0);
+  KfPf first(station_for(m), kfpf_params_for(20), 4);
+  first.reset(TrackerInit{}); // unknown start: the random source decides
+  feed(first, samples, 6.0);
+  const KfPfState saved = first.filter_state();
+  KfPf second(station_for(m), kfpf_params_for(20), 99);
+  TrackerInit other;
+  other.mode = InitMode::Known;
+  other.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(2.0, Eigen::Vector3d::UnitZ()));
+  second.reset(other);
+  feed(second, samples, 3.0);
+  second.set_state(saved);
+  feed(first, samples, 12.0, 6.0);
+  feed(second, samples, 12.0, 6.0);
+  EXPECT_EQ(first.state().orientation.coeffs(), second.state().orientation.coeffs());
+  EXPECT_EQ(first.state().tip, second.state().tip);
+  EXPECT_EQ(first.filter_state().respreads, second.filter_state().respreads);
+  EXPECT_EQ(first.filter_state().init.mode, InitMode::Unknown);
+  EXPECT_EQ(second.filter_state().init.mode, InitMode::Unknown);
+}
+
 } // namespace
 } // namespace fastrack::fusion

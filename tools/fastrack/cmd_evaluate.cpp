@@ -21,6 +21,7 @@ struct EvaluateArgs {
   bool json = false;
   std::string trace;
   std::string tool_events = "on";
+  std::string magnetometer = "station";
 };
 
 int run_evaluate(const EvaluateArgs& args) {
@@ -35,6 +36,9 @@ int run_evaluate(const EvaluateArgs& args) {
   options.init = inits.at(args.init);
   options.seed = args.seed;
   options.tool_events = args.tool_events == "on";
+  if (args.magnetometer != "station") {
+    options.use_magnetometer = args.magnetometer == "on";
+  }
   for (std::size_t i = 0; i < args.sessions.size(); ++i) {
     if (!args.trace.empty()) {
       // One trace per session: FILE for the first, FILE.N for the others.
@@ -76,6 +80,11 @@ const RegisterSubcommand reg{
                      "there is one) to the tracker; off: the IMU alone decides the rundowns")
           ->capture_default_str()
           ->check(CLI::IsMember({"on", "off"}));
+      app.add_option("--magnetometer", args->magnetometer,
+                     "on / off: the tracker uses the magnetometer (kfpf, imu-mag); station: as "
+                     "the station's [tracker] use_magnetometer says")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"station", "on", "off"}));
       app.add_option("--trace", args->trace,
                      "per-sample CSV t,qw,qx,qy,qz,px,py,pz,tipx,tipy,tipz (FILE.N for the Nth "
                      "further session)");

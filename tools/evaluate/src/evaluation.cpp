@@ -244,6 +244,8 @@ EvaluationReport evaluate_session(const std::filesystem::path& dir,
   fusion::TrackerOptions tracker_options;
   tracker_options.particles = options.particles;
   tracker_options.seed = options.seed;
+  tracker_options.use_magnetometer =
+      options.use_magnetometer.value_or(station.tracker.use_magnetometer);
   auto tracker = fusion::make_tracker(options.tracker, model, tracker_options);
 
   EvaluationReport report;

@@ -81,6 +81,8 @@ struct HolderWatchState {
 
 class HolderWatch {
 public:
+  /// No holder (a station without one, or a tracker's state before its reset()).
+  HolderWatch() = default;
   explicit HolderWatch(const StationModel& station, const HolderWatchParams& params = {});
 
   /// False when the station has no holder: then never seated.

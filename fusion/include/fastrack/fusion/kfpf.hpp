@@ -27,15 +27,14 @@ public:
   void update_imu(const ImuSample& sample) override;
   void update_position(const PositionSample& sample) override;
   void update_tool(const ToolRunEvent& event) override;
-  const TrackState& state() const override { return out_; }
+  const TrackState& state() const override { return st_.out; }
   void take_events(std::vector<BoltEvent>& out) override;
 
   const KfPfParams& params() const { return params_; }
   const StationModel& station() const { return station_; }
+  /// Everything that changes: set_state(filter_state()) puts the filter back exactly.
   const KfPfState& filter_state() const { return st_; }
   void set_state(const KfPfState& state) { st_ = state; }
-  /// Seed of the particle filter's random source (takes effect now and at every reset).
-  void set_seed(std::uint64_t seed);
   /// Particle i's orientation (tool -> fixed).
   Eigen::Quaterniond particle(std::size_t i) const;
   /// Bolts identified so far, resolved sequence (provisional ones excluded).
@@ -65,6 +64,18 @@ private:
   /// Rotation without translation leaves the heading unobserved (heading_unobserved_s).
   void track_heading_observation(double dt);
   void heading_observed();
+  /// A heading measurement, as the correction δψ about the fixed vertical with its
+  /// 1σ: a Kalman update of the refiner, and a pull of `cloud_gain` of it on the
+  /// cloud. Returns the correction the output's heading took.
+  double correct_heading(double correction, double sigma, double cloud_gain);
+  /// The balancer's heading against the tracked one (heading_consistency.hpp), as a
+  /// measurement, at the end of a window of window_s.
+  void apply_heading_check(double window_s);
+  /// Every particle turned by `angle` about the fixed vertical (q ← Rz·q).
+  void rotate_cloud(double angle);
+  /// The orientation the heading check integrates with: the output's (the refiner's),
+  /// else the best particle's.
+  Eigen::Quaterniond heading_reference() const;
   /// Seeds the refiner from the cloud (its mean, its spread at least the floors).
   void seed_refiner_from_cloud(bool keep_biases);
   /// After a window: engage the refiner, or fall back to the cloud when they disagree.
@@ -72,14 +83,10 @@ private:
 
   StationModel station_;
   KfPfParams params_;
-  TrackerInit init_;
   KfPfState st_;
-  std::uint64_t seed_ = 1;
-  TrackState out_;
-  std::vector<BoltEvent> events_;
-  HolderWatch holder_; ///< tool seated in its holder (§4.4.2): in_holder, re-anchoring
-  RundownArbiter rundown_{params_.rundown}; ///< which rundowns identify a bolt
   ErrorStateRefiner refiner_;
+  HeadingConsistency heading_check_;
+  MagneticHeading magnetic_;
 };
 
 } // namespace fastrack::fusion

@@ -5,8 +5,10 @@
 
 #include <fastrack/fusion/balancer_drift.hpp>
 #include <fastrack/fusion/fastening_detector.hpp>
+#include <fastrack/fusion/heading_consistency.hpp>
 #include <fastrack/fusion/kfpf_position_filter.hpp>
 #include <fastrack/fusion/kfpf_refiner.hpp>
+#include <fastrack/fusion/magnetic_heading.hpp>
 #include <fastrack/fusion/rundown_arbiter.hpp>
 
 namespace fastrack::fusion {
@@ -50,6 +52,10 @@ struct KfPfParams {
   /// to cover model errors the KF does not know, e.g. accelerometer scale).
   double innovation_temperature = 100.0;
   KfPfOutput output = KfPfOutput::WeightedMean;
+  /// A pool is resampled at a window's end when its effective sample size falls
+  /// below this fraction of its particles (Doucet & Johansen, "A tutorial on particle
+  /// filtering and smoothing", 2009: N/2); 1: every window (the thesis).
+  double resample_ess_fraction = 0.5;
 
   PositionFilterParams position; ///< the shared position KF
 
@@ -98,6 +104,15 @@ struct KfPfParams {
   /// start's first window; the track is not valid until it has. 0: never.
   double contradiction_nis = 40.0;
   double contradiction_time_s = 2.0;
+  /// The horizontal acceleration the balancer sees against the tracked one
+  /// (heading_consistency.hpp): a heading off by more than its max_error_rad, with
+  /// coherent evidence, contradicts the cloud as above, whatever the samples' noise.
+  HeadingConsistencyParams heading_check;
+  /// The magnetometer's heading ([tracker] use_magnetometer; magnetic_heading.hpp).
+  MagneticHeadingParams magnetometer;
+  /// The heading measurements (the field's, the balancer's) update the refiner and
+  /// pull the cloud's mean over this time constant, s.
+  double heading_pull_time_s = 2.0;
 
   // Bolt identification (§3) and correction (§4).
   double manufacturing_uncertainty_m = 0.002; ///< MMU of (5-17)

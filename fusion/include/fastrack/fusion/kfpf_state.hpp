@@ -4,10 +4,14 @@
 #pragma once
 
 #include <fastrack/fusion/balancer_drift.hpp>
-#include <fastrack/fusion/fastening_detector.hpp>
+#include <fastrack/fusion/heading_consistency.hpp>
+#include <fastrack/fusion/holder_watch.hpp>
 #include <fastrack/fusion/kfpf_position_filter.hpp>
 #include <fastrack/fusion/kfpf_random.hpp>
 #include <fastrack/fusion/kfpf_refiner.hpp>
+#include <fastrack/fusion/magnetic_heading.hpp>
+#include <fastrack/fusion/rundown_arbiter.hpp>
+#include <fastrack/fusion/tracker.hpp>
 #include <fastrack/fusion/types.hpp>
 
 #include <array>
@@ -117,8 +121,11 @@ struct KfPfState {
   bool heading_anchored = false;
 
   // The measurements against the cloud (KfPfParams::contradiction_nis).
-  double contradiction = 0.0; ///< the windows' best normalised innovation, averaged
-  int respreads = 0;          ///< times the cloud was re-spread in heading for it
+  double contradiction = 0.0;            ///< the windows' best normalised innovation, averaged
+  int respreads = 0;                     ///< times the cloud was re-spread in heading for it
+  long resamplings = 0;                  ///< pools resampled (their effective sample size fell)
+  HeadingConsistencyState heading_check; ///< KfPfParams::heading_check
+  MagneticHeadingState magnetometer;     ///< KfPfParams::magnetometer
 
   // The unobserved heading (KfPfParams::heading_unobserved_s).
   double unobserved_s = 0.0; ///< motion without translation since the heading was last seen
@@ -140,12 +147,19 @@ struct KfPfState {
   std::vector<BoltIndex> provisional;         ///< bolts output for fastenings not yet resolved
   std::vector<BoltIndex> candidates;          ///< gate result of the latest fastening
   int fastenings = 0;
-  AccelFasteningDetector fastening; ///< Rules 5-4..5-7
 
   // The converged mode (kfpf_refiner.hpp): an error-state filter about the cloud.
   RefinerState refiner;
   Eigen::Quaterniond cloud_mean = Eigen::Quaterniond::Identity(); ///< at the last window end
   Eigen::Matrix3d cloud_cov = Eigen::Matrix3d::Zero(); ///< its spread, fixed frame, rad²
+
+  // What the tracker was started with, and what it keeps between samples besides.
+  TrackerInit init;       ///< as reset() resolved it (the holder's pose for InitMode::Holder)
+  std::uint64_t seed = 1; ///< of `random`, at every reset
+  HolderWatch holder;     ///< tool seated in its holder (§4.4.2): in_holder, re-anchoring
+  RundownArbiter rundown; ///< which rundowns identify a bolt
+  std::vector<BoltEvent> events; ///< produced since the last take_events()
+  TrackState out;                ///< the latest published state
 };
 
 } // namespace fastrack::fusion

@@ -23,6 +23,9 @@ struct EvaluationOptions {
   int particles = 20;
   InitChoice init = InitChoice::Station;
   std::uint64_t seed = 1;
+  /// The magnetometer where the tracker can use it; unset: the station's
+  /// [tracker] use_magnetometer.
+  std::optional<bool> use_magnetometer;
   std::optional<std::filesystem::path> trace; ///< per-sample CSV, if wanted
   double settle_s = 10.0;                     ///< the "after the first N s of motion" figure
   /// Feed the tool controller's events of tool.log, where the session has one
