@@ -1,5 +1,5 @@
 // Gyro bias (Rules 6-1..6-3) and Appendix B gain / acceleration sensitivity.
-#include <fastrack/fusion/gyro_calibration.hpp>
+#include <fastrack/fusion/calibration/gyro_calibration.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Six- vs nine-parameter accelerometer models on a simulated IMU with misalignment.
-#include <fastrack/fusion/accel_calibration.hpp>
-#include <fastrack/fusion/accel_calibration_misalignment.hpp>
+#include <fastrack/fusion/calibration/accel_calibration.hpp>
+#include <fastrack/fusion/calibration/accel_calibration_misalignment.hpp>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>

@@ -2,7 +2,7 @@
 // about it, the tracked point measured with the balancer's noise and the orientation
 // with the tracker's error. The tip offset comes back within 1 mm; a turn too small
 // (or about one axis only) is refused.
-#include <fastrack/fusion/pivot_calibration.hpp>
+#include <fastrack/fusion/calibration/pivot_calibration.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Automatic detection of the stationary poses of a calibration recording (§3.4).
-#include <fastrack/fusion/accel_calibration.hpp>
-#include <fastrack/fusion/calibration_pose_finder.hpp>
+#include <fastrack/fusion/calibration/accel_calibration.hpp>
+#include <fastrack/fusion/calibration/calibration_pose_finder.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,6 @@
 // Thesis Table 3-1 and the 100-simulation claim of Ch. 3 (algorithms.md §1).
-#include <fastrack/fusion/accel_calibration.hpp>
+#include <fastrack/fusion/units.hpp>
+#include <fastrack/fusion/calibration/accel_calibration.hpp>
 
 #include <gtest/gtest.h>
 
@@ -14,12 +15,11 @@
 namespace fastrack::fusion {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Gravity direction in the sensor frame after roll φ about x, then pitch θ about y.
 Eigen::Vector3d tilt(double roll_deg, double pitch_deg, double g) {
-  const double r = roll_deg * kDeg;
-  const double p = pitch_deg * kDeg;
+  const double r = roll_deg * kRadPerDeg;
+  const double p = pitch_deg * kRadPerDeg;
   return g * Eigen::Vector3d(-std::sin(p), std::sin(r) * std::cos(p), std::cos(r) * std::cos(p));
 }
 
@@ -175,7 +175,7 @@ RandomOutcome run_random_cases(int count, std::uint64_t seed) {
       const Eigen::Vector3d d = random_direction(rng);
       bool apart = true; // the thesis keeps poses ≥ 2° apart
       for (const auto& p : poses) {
-        apart = apart && std::acos(std::clamp(p.dot(d) / g, -1.0, 1.0)) >= 2.0 * kDeg;
+        apart = apart && std::acos(std::clamp(p.dot(d) / g, -1.0, 1.0)) >= 2.0 * kRadPerDeg;
       }
       if (apart) {
         poses.push_back(g * d);

@@ -1,8 +1,8 @@
 // Fastening detectors: Rules 5-4..5-7 (acceleration) and 4-3..4-10 (acceleration + field).
 #include "signals.hpp"
 
-#include <fastrack/fusion/fastening_detector.hpp>
-#include <fastrack/fusion/fastening_detector_mag.hpp>
+#include <fastrack/fusion/detectors/fastening_detector.hpp>
+#include <fastrack/fusion/detectors/fastening_detector_mag.hpp>
 
 #include <gtest/gtest.h>
 

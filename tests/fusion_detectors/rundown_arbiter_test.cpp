@@ -1,6 +1,6 @@
 // Which rundowns identify a bolt (fusion/rundown_arbiter.hpp): the controller's
 // RUNNING where it reports it, else the IMU, and never two for one rundown.
-#include <fastrack/fusion/rundown_arbiter.hpp>
+#include <fastrack/fusion/detectors/rundown_arbiter.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // Stationary detectors: Rule 4-1 (IMU), Table 5-1 / Rules 5-1..5-3 (fuzzy), Rule 6-4.
 #include "signals.hpp"
 
-#include <fastrack/fusion/stationary_detector.hpp>
-#include <fastrack/fusion/stationary_detector_fuzzy.hpp>
-#include <fastrack/fusion/stationary_detector_position.hpp>
+#include <fastrack/fusion/detectors/stationary_detector.hpp>
+#include <fastrack/fusion/detectors/stationary_detector_fuzzy.hpp>
+#include <fastrack/fusion/detectors/stationary_detector_position.hpp>
 
 #include <gtest/gtest.h>
 

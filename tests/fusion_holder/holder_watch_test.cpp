@@ -2,10 +2,11 @@
 // in the trackers on synthetic motion around the holder: seated at rest in the holder,
 // out as soon as it is lifted, never for a pass through the holder, a hover at the wrong
 // tilt or a rest beside it; the seat re-anchors a wrong heading.
+#include <fastrack/fusion/units.hpp>
 #include "holder_motion.hpp"
 
-#include <fastrack/fusion/holder_watch.hpp>
-#include <fastrack/fusion/kfpf.hpp>
+#include <fastrack/fusion/detectors/holder_watch.hpp>
+#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 
 #include <gtest/gtest.h>
 
@@ -16,7 +17,6 @@
 namespace fastrack::fusion {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 HolderInputs seated_inputs(const StationModel& s, double t, double phi = 0.0) {
   const Eigen::Quaterniond q =
@@ -122,7 +122,7 @@ TEST(HolderWatch, NotSeatedAtTheWrongTiltOrBesideTheHolder) {
     b.position.y() += 0.035; // the seat's tilt, 35 mm beside the seat
     beside.update(b);
     EXPECT_FALSE(beside.seated());
-    HolderInputs c = seated_inputs(s, t, 30.0 * kDeg); // more turned than the seat allows
+    HolderInputs c = seated_inputs(s, t, 30.0 * kRadPerDeg); // more turned than the seat allows
     turned.update(c);
     EXPECT_FALSE(turned.seated());
   }
@@ -131,7 +131,7 @@ TEST(HolderWatch, NotSeatedAtTheWrongTiltOrBesideTheHolder) {
 TEST(HolderWatch, PoseCarriesTheTurnAboutTheToolAxis) {
   const StationModel s = test::holder_station();
   HolderWatch w(s);
-  const double phi = 6.0 * kDeg;
+  const double phi = 6.0 * kRadPerDeg;
   for (double t = 0.0; t < 0.5; t += 0.01) {
     w.update(seated_inputs(s, t, phi));
   }
@@ -252,12 +252,12 @@ TEST_P(TrackerHolder, TheSeatReanchorsAWrongHeading) {
       s.gravity);
   // Started 15° off in heading: what a drifted cycle leaves.
   const Eigen::Quaterniond wrong =
-      Eigen::Quaterniond(Eigen::AngleAxisd(15.0 * kDeg, Eigen::Vector3d::UnitZ())) * q;
+      Eigen::Quaterniond(Eigen::AngleAxisd(15.0 * kRadPerDeg, Eigen::Vector3d::UnitZ())) * q;
   auto tracker = tracker_for(GetParam(), s, wrong);
   double error_before = -1.0;
   double error_seated = -1.0;
   feed.run(*tracker, 8.0, [&](double, const TrackState& st, const test::Pose& truth) {
-    const double e = st.orientation.angularDistance(truth.q) / kDeg;
+    const double e = st.orientation.angularDistance(truth.q) / kRadPerDeg;
     if (!st.in_holder) {
       error_before = e;
     } else {

@@ -1,7 +1,7 @@
 // The balancer error estimate (fusion/balancer_drift.hpp): what a rest, the
 // holder's seat and a bolt tell it, and that motion it cannot see is not taken
 // for drift.
-#include <fastrack/fusion/balancer_drift.hpp>
+#include <fastrack/fusion/trackers/kfpf/balancer_drift.hpp>
 
 #include <gtest/gtest.h>
 

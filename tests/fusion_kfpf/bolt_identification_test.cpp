@@ -1,8 +1,9 @@
 // Bolt identification in the KF-PF (§3, §4): the gate, the per-particle
 // choice, the multi-hypothesis split over close candidates and its deferred
 // resolution, and the orientation correction at a bolt.
-#include <fastrack/fusion/bolt_identification.hpp>
-#include <fastrack/fusion/kfpf.hpp>
+#include <fastrack/fusion/units.hpp>
+#include <fastrack/fusion/trackers/kfpf/bolt_identification.hpp>
+#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 
 #include <gtest/gtest.h>
@@ -15,7 +16,6 @@
 namespace fastrack::fusion {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 const Eigen::Vector3d kTip(0.165, 0.0, 0.0);
 
 Eigen::Quaterniond yaw(double a) {
@@ -100,7 +100,7 @@ void run_task(KfPf& tracker, const TwoBoltTask& task, std::vector<BoltEvent>& ev
 
 TEST(BoltGate, CandidatesAreTheBoltsAtTipDistanceFromTheTrackedPoint) {
   const TwoBoltTask task;
-  const StationModel st = two_bolt_station(task, 14.0 * kDeg);
+  const StationModel st = two_bolt_station(task, 14.0 * kRadPerDeg);
   EXPECT_NEAR(position_sensor_error(task.p1, st.bolts[0].position, kTip), 0.0, 1e-12);
   std::vector<BoltIndex> candidates;
   gate_candidates(task.p1 + Eigen::Vector3d(0.003, 0, 0), st, 0.009, candidates);
@@ -112,7 +112,7 @@ TEST(BoltGate, CandidatesAreTheBoltsAtTipDistanceFromTheTrackedPoint) {
 TEST(KfPfBolts, SplitsOverCloseCandidatesAndResolvesAtTheNextBolt) {
   const TwoBoltTask task;
   // B1 and B2 are 41 mm apart (the thesis' 40 mm) and both pass the gate at P1.
-  const StationModel st = two_bolt_station(task, 14.3 * kDeg);
+  const StationModel st = two_bolt_station(task, 14.3 * kRadPerDeg);
   ASSERT_NEAR((st.bolts[0].position - st.bolts[1].position).norm(), 0.041, 0.001);
   KfPf tracker(st, kfpf_params_for(20), 9);
   TrackerInit init;
@@ -141,7 +141,7 @@ TEST(KfPfBolts, SplitsOverCloseCandidatesAndResolvesAtTheNextBolt) {
   EXPECT_EQ(tracker.identified_sequence(), (std::vector<BoltIndex>{0, 3}));
   // After the resolution every particle is back in one pool, at the true pose.
   EXPECT_EQ(tracker.filter_state().hypotheses.size(), 1U);
-  EXPECT_LT(tracker.state().orientation.angularDistance(task.orientation(8.0)), 1.0 * kDeg);
+  EXPECT_LT(tracker.state().orientation.angularDistance(task.orientation(8.0)), 1.0 * kRadPerDeg);
   ASSERT_EQ(tracker.state().hypotheses.size(), 1U);
   EXPECT_EQ(tracker.state().hypotheses[0].sequence, (std::vector<BoltIndex>{0, 3}));
 }
@@ -149,11 +149,11 @@ TEST(KfPfBolts, SplitsOverCloseCandidatesAndResolvesAtTheNextBolt) {
 TEST(KfPfBolts, OneCandidateFixesTheHeading) {
   const TwoBoltTask task;
   // B2 far round the circle: outside every particle's PEP limit, and not the nearest.
-  StationModel st = two_bolt_station(task, 120.0 * kDeg);
+  StationModel st = two_bolt_station(task, 120.0 * kRadPerDeg);
   KfPf tracker(st, kfpf_params_for(20), 2);
   TrackerInit init;
   init.mode = InitMode::Known;
-  init.orientation = yaw(task.yaw1 + 6.0 * kDeg); // a 6° heading error to start with
+  init.orientation = yaw(task.yaw1 + 6.0 * kRadPerDeg); // a 6° heading error to start with
   tracker.reset(init);
   std::vector<BoltEvent> events;
   run_task(tracker, task, events);
@@ -163,7 +163,7 @@ TEST(KfPfBolts, OneCandidateFixesTheHeading) {
   EXPECT_EQ(events[1].bolt, 3);
   EXPECT_EQ(tracker.identified_sequence(), (std::vector<BoltIndex>{0, 3}));
   // §4: at the bolt the orientation is set from the geometry, the 6° are gone.
-  EXPECT_LT(tracker.state().orientation.angularDistance(task.orientation(8.0)), 1.0 * kDeg);
+  EXPECT_LT(tracker.state().orientation.angularDistance(task.orientation(8.0)), 1.0 * kRadPerDeg);
   EXPECT_LT((tracker.state().tip - task.bolt4()).norm(), 0.005);
 }
 

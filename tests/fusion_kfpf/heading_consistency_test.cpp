@@ -1,6 +1,7 @@
 // The heading check on synthetic horizontal motion: it measures the angle between the
 // balancer's and the tracked acceleration, and noise costs coherence, not bias.
-#include <fastrack/fusion/heading_consistency.hpp>
+#include <fastrack/fusion/units.hpp>
+#include <fastrack/fusion/trackers/kfpf/heading_consistency.hpp>
 
 #include <gtest/gtest.h>
 
@@ -11,7 +12,6 @@
 namespace fastrack::fusion {
 namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 struct Motion {
   double amplitude_m = 0.1;   ///< per horizontal axis

@@ -2,7 +2,7 @@
 // counting global operator new over many update calls of a running KF-PF.
 #include "synthetic_motion.hpp"
 
-#include <fastrack/fusion/kfpf.hpp>
+#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 #include <fastrack/testsupport/allocation_count.hpp>
 
 #include <gtest/gtest.h>

@@ -1,10 +1,11 @@
 // The KF-PF's heading guards (issue 10): a wrong heading is found under vibration
 // that hides it from the innovations, the effective sample size decides when a pool
 // is resampled, and the magnetometer's heading with its disturbance rejection.
+#include <fastrack/fusion/units.hpp>
 #include "synthetic_motion.hpp"
 
-#include <fastrack/fusion/kfpf.hpp>
-#include <fastrack/fusion/magnetic_heading.hpp>
+#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
+#include <fastrack/fusion/trackers/kfpf/magnetic_heading.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 
 #include <gtest/gtest.h>
@@ -15,8 +16,6 @@
 namespace fastrack::fusion {
 namespace {
 
-constexpr double kToDeg = 180.0 / std::numbers::pi;
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 StationModel station_for(const test::SyntheticMotion& m) {
   StationModel s;
@@ -61,7 +60,7 @@ TEST(KfPfHeading, AWrongHeadingIsFoundUnderAVibrationThatHidesItFromTheInnovatio
   feed(tracker, samples, 40.0);
   EXPECT_GE(tracker.filter_state().respreads, 1);
   EXPECT_LT(std::abs(orientation_error(tracker.state().orientation, m.orientation(40.0)).heading) *
-                kToDeg,
+                kDegPerRad,
             3.0);
   EXPECT_TRUE(tracker.state().valid);
 }
@@ -75,7 +74,7 @@ TEST(KfPfHeading, TheRightHeadingIsLeftAloneUnderTheSameVibration) {
   feed(tracker, samples, 40.0);
   EXPECT_EQ(tracker.filter_state().respreads, 0);
   EXPECT_LT(std::abs(orientation_error(tracker.state().orientation, m.orientation(40.0)).heading) *
-                kToDeg,
+                kDegPerRad,
             2.0);
 }
 
@@ -145,7 +144,7 @@ TEST(MagneticHeading, LearnsTheFieldThenMeasuresTheHeadingError) {
       Eigen::AngleAxisd(7.0 * kRadPerDeg, Eigen::Vector3d::UnitZ()) * truth;
   const auto correction = feed_field(mag, s, truth, tracked, 0.5);
   ASSERT_TRUE(correction.has_value());
-  EXPECT_NEAR(*correction * kToDeg, -7.0, 0.01);
+  EXPECT_NEAR(*correction * kDegPerRad, -7.0, 0.01);
 }
 
 TEST(MagneticHeading, RejectsAFieldDisturbedInNormOrDip) {

@@ -2,10 +2,11 @@
 // alone (a knock does not turn the heading; its noise is measured from the samples),
 // the KF-PF's re-spread when the measurements contradict the cloud, the unobserved
 // heading, and set_state() restoring the refiner with the rest of the filter.
+#include <fastrack/fusion/units.hpp>
 #include "synthetic_motion.hpp"
 
-#include <fastrack/fusion/kfpf.hpp>
-#include <fastrack/fusion/kfpf_refiner.hpp>
+#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
+#include <fastrack/fusion/trackers/kfpf/kfpf_refiner.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 
 #include <gtest/gtest.h>
@@ -16,7 +17,6 @@
 namespace fastrack::fusion {
 namespace {
 
-constexpr double kToDeg = 180.0 / std::numbers::pi;
 constexpr double kG = 9.81;
 
 StationModel station_for(const test::SyntheticMotion& m) {
@@ -47,7 +47,7 @@ void feed(KfPf& tracker, const test::SampleStream& samples, double until_s, doub
 }
 
 double heading_error_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  return orientation_error(a, b).heading * kToDeg;
+  return orientation_error(a, b).heading * kDegPerRad;
 }
 
 TEST(ErrorStateRefiner, KnockOnARestingToolLeavesTheHeadingAndRaisesTheMeasuredNoise) {
@@ -76,7 +76,7 @@ TEST(ErrorStateRefiner, KnockOnARestingToolLeavesTheHeadingAndRaisesTheMeasuredN
     }
   }
   EXPECT_LT(heading_error_deg(s.q, q0), 0.2);
-  EXPECT_LT(s.q.angularDistance(q0) * kToDeg, 0.3);
+  EXPECT_LT(s.q.angularDistance(q0) * kDegPerRad, 0.3);
   EXPECT_LT((s.p - p0).norm(), 0.003);
 }
 
@@ -105,7 +105,7 @@ TEST(KfPfRefiner, KnownStartEngagesTheRefinerAndTracks) {
   feed(tracker, samples, 20.0);
   EXPECT_TRUE(tracker.filter_state().refiner.engaged);
   EXPECT_EQ(tracker.state().orientation.coeffs(), tracker.filter_state().refiner.q.coeffs());
-  EXPECT_LT(tracker.state().orientation.angularDistance(m.orientation(20.0)) * kToDeg, 1.0);
+  EXPECT_LT(tracker.state().orientation.angularDistance(m.orientation(20.0)) * kDegPerRad, 1.0);
 }
 
 TEST(KfPfRefiner, ContradictedCloudIsRespreadAndFindsTheHeading) {

@@ -1,9 +1,10 @@
 // The KF-PF on synthetic motion: it converges from a known and from an unknown
 // start, is deterministic per seed, and the EKF baseline tracks the same data.
+#include <fastrack/fusion/units.hpp>
 #include "synthetic_motion.hpp"
 
-#include <fastrack/fusion/ekf.hpp>
-#include <fastrack/fusion/kfpf.hpp>
+#include <fastrack/fusion/trackers/tracker_ekf.hpp>
+#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/tracker.hpp>
 
@@ -15,7 +16,6 @@
 namespace fastrack::fusion {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 StationModel synthetic_station(const test::SyntheticMotion& m) {
   StationModel s;
@@ -52,10 +52,10 @@ RunResult run(Tracker& tracker, const test::SyntheticMotion& m, const test::Samp
         m.position(t) + m.orientation(t) * Eigen::Vector3d(0.165, 0, -0.04);
     sum += e * e;
     tip += (tracker.state().tip - true_tip).squaredNorm();
-    r.max_deg = std::max(r.max_deg, e * kDeg);
+    r.max_deg = std::max(r.max_deg, e * kDegPerRad);
     ++n;
   }
-  r.rmse_deg = kDeg * std::sqrt(sum / static_cast<double>(n));
+  r.rmse_deg = kDegPerRad * std::sqrt(sum / static_cast<double>(n));
   r.tip_rmse_mm = 1e3 * std::sqrt(tip / static_cast<double>(n));
   return r;
 }
@@ -124,7 +124,7 @@ TEST(KfPf, HoldsStillWhileStationary) {
   run(tracker, m, samples, 0.0);
   EXPECT_TRUE(tracker.state().stationary);
   // Rule 6-4: ω = 0 and no resampling, so the orientation stays at the start.
-  EXPECT_LT(tracker.state().orientation.angularDistance(m.orientation(0.0)) * kDeg, 0.5);
+  EXPECT_LT(tracker.state().orientation.angularDistance(m.orientation(0.0)) * kDegPerRad, 0.5);
 }
 
 TEST(KfPf, RejectsImpossibleSettings) {

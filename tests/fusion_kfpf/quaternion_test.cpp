@@ -1,5 +1,6 @@
 // Quaternion utilities: the strapdown step, the tilt start, BROAD's error split
 // and the orientation at a bolt (5-19).
+#include <fastrack/fusion/units.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 
 #include <gtest/gtest.h>
@@ -10,7 +11,6 @@
 namespace fastrack::fusion {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 TEST(Quaternion, IntegratingAConstantRateGivesTheAxisAngleRotation) {
   const Eigen::Vector3d omega(0.3, -0.2, 0.9);
@@ -36,23 +36,23 @@ TEST(Quaternion, TiltAndYawPutsTheMeasuredForceOnTheVertical) {
 TEST(Quaternion, ErrorAboutTheVerticalIsHeadingOnly) {
   const Eigen::Quaterniond ref = Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 2, 3).normalized()) *
                                  Eigen::Quaterniond::Identity();
-  const Eigen::Quaterniond est = Eigen::AngleAxisd(4 * kDeg, Eigen::Vector3d::UnitZ()) * ref;
+  const Eigen::Quaterniond est = Eigen::AngleAxisd(4 * kRadPerDeg, Eigen::Vector3d::UnitZ()) * ref;
   const OrientationError e = orientation_error(est, ref);
-  EXPECT_NEAR(e.total, 4 * kDeg, 1e-9);
-  EXPECT_NEAR(e.heading, 4 * kDeg, 1e-9);
+  EXPECT_NEAR(e.total, 4 * kRadPerDeg, 1e-9);
+  EXPECT_NEAR(e.heading, 4 * kRadPerDeg, 1e-9);
   EXPECT_NEAR(e.inclination, 0.0, 1e-7);
 }
 
 TEST(Quaternion, ErrorAboutAHorizontalAxisIsInclinationOnly) {
   const Eigen::Quaterniond ref(Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitZ()));
-  const Eigen::Quaterniond est = Eigen::AngleAxisd(3 * kDeg, Eigen::Vector3d::UnitX()) * ref;
+  const Eigen::Quaterniond est = Eigen::AngleAxisd(3 * kRadPerDeg, Eigen::Vector3d::UnitX()) * ref;
   const OrientationError e = orientation_error(est, ref);
-  EXPECT_NEAR(e.total, 3 * kDeg, 1e-9);
+  EXPECT_NEAR(e.total, 3 * kRadPerDeg, 1e-9);
   EXPECT_NEAR(e.heading, 0.0, 1e-9);
-  EXPECT_NEAR(e.inclination, 3 * kDeg, 1e-9);
+  EXPECT_NEAR(e.inclination, 3 * kRadPerDeg, 1e-9);
   // The sign of the quaternion does not matter.
   const Eigen::Quaterniond neg(-est.w(), -est.x(), -est.y(), -est.z());
-  EXPECT_NEAR(orientation_error(neg, ref).total, 3 * kDeg, 1e-9);
+  EXPECT_NEAR(orientation_error(neg, ref).total, 3 * kRadPerDeg, 1e-9);
 }
 
 TEST(Quaternion, OrientationAtABoltRecoversTheToolPose) {
@@ -71,7 +71,7 @@ TEST(Quaternion, OrientationAtABoltRecoversTheToolPose) {
       orientation_at_bolt(tracked + Eigen::Vector3d(0.005, 0, 0), bolt, axis, tip_offset,
                           Eigen::Quaterniond::Identity());
   EXPECT_LT((q2 * Eigen::Vector3d::UnitZ() - axis).norm(), 1e-9);
-  EXPECT_LT(q2.angularDistance(truth), 3 * kDeg);
+  EXPECT_LT(q2.angularDistance(truth), 3 * kRadPerDeg);
 }
 
 } // namespace

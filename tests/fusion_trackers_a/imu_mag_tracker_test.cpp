@@ -1,7 +1,7 @@
 // Tracker `imu-mag` (Option 1) on a synthetic tool moving between bolts.
 #include "station_fixture.hpp"
 
-#include <fastrack/fusion/tracker_imu_mag.hpp>
+#include <fastrack/fusion/trackers/tracker_imu_mag.hpp>
 
 #include <gtest/gtest.h>
 

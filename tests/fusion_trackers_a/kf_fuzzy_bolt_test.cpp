@@ -1,6 +1,6 @@
 // Rules 5-8..5-11: the gate, Bolt_Output_1, the last unfastened bolt, Bolt_Output_2
 // and the path-consistency revision.
-#include <fastrack/fusion/tracker_kf_fuzzy_bolt.hpp>
+#include <fastrack/fusion/trackers/tracker_kf_fuzzy_bolt.hpp>
 
 #include <gtest/gtest.h>
 

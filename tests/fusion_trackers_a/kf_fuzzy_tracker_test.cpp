@@ -1,7 +1,7 @@
 // Tracker `kf-fuzzy` (Option 2) on a synthetic tool moving between bolts.
 #include "station_fixture.hpp"
 
-#include <fastrack/fusion/tracker_kf_fuzzy.hpp>
+#include <fastrack/fusion/trackers/tracker_kf_fuzzy.hpp>
 
 #include <gtest/gtest.h>
 

@@ -5,6 +5,7 @@
 // strapdown integrator sees a consistent signal.
 #pragma once
 
+#include <fastrack/fusion/units.hpp>
 #include <fastrack/fusion/station_model.hpp>
 #include <fastrack/fusion/types.hpp>
 
@@ -19,7 +20,6 @@
 namespace fastrack::fusion::test {
 
 inline constexpr double kPi = std::numbers::pi;
-inline constexpr double kDeg = kPi / 180.0;
 
 struct Pose {
   Eigen::Vector3d p{0, 0, 0};                            ///< tracked point

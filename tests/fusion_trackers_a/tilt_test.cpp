@@ -1,5 +1,6 @@
 // Tilt correction (4-23..4-26).
-#include <fastrack/fusion/tracker_imu_mag_tilt.hpp>
+#include <fastrack/fusion/units.hpp>
+#include <fastrack/fusion/trackers/tracker_imu_mag_tilt.hpp>
 
 #include <gtest/gtest.h>
 
@@ -9,7 +10,6 @@
 namespace fastrack::fusion {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 Eigen::Quaterniond random_q(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
@@ -34,14 +34,14 @@ TEST(TiltCorrection, FixesTheTiltAndKeepsTheHeadingClose) {
     // A tilt error of up to ~8° about a horizontal axis.
     const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), 0).normalized();
     const Eigen::Quaterniond est =
-        Eigen::Quaterniond(Eigen::AngleAxisd(8 * kDeg * std::abs(n(rng)) / 2, axis)) * truth;
+        Eigen::Quaterniond(Eigen::AngleAxisd(8 * kRadPerDeg * std::abs(n(rng)) / 2, axis)) * truth;
     const Eigen::Quaterniond fixed = correct_tilt(est, f);
     // The third row of C now matches the measured vertical (4-19..4-21).
     const Eigen::Vector3d up = fixed * f.normalized();
     EXPECT_LT((up - Eigen::Vector3d::UnitZ()).norm(), 1e-9) << i;
     EXPECT_NEAR(fixed.norm(), 1.0, 1e-12);
     // Holding one component keeps the change small: close to the truth (heading not lost).
-    EXPECT_LT(fixed.angularDistance(truth), 20 * kDeg) << i;
+    EXPECT_LT(fixed.angularDistance(truth), 20 * kRadPerDeg) << i;
   }
 }
 

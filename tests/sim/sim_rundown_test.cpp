@@ -2,7 +2,7 @@
 // profiles: one onset per rundown across the durations (0.3–8 s), the amplitudes
 // (1–15 m/s² RMS), tonal and broadband vibration and pauses up to 0.3 s, and none for
 // a free-run in the air however strong its vibration.
-#include <fastrack/fusion/rundown_detector.hpp>
+#include <fastrack/fusion/detectors/rundown_detector.hpp>
 #include <fastrack/sim/imu_model.hpp>
 #include <fastrack/sim/random_streams.hpp>
 

@@ -3,8 +3,8 @@
 // and the naive per-particle-covariance form. The input is a hand-like motion
 // at 285.7 Hz (BROAD's rate) with a position every 10 ms; a position update is
 // counted in the sample it precedes, as in a real run.
-#include <fastrack/fusion/kfpf.hpp>
-#include <fastrack/fusion/kfpf_naive.hpp>
+#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
+#include <fastrack/fusion/trackers/kfpf/kfpf_benchmark_reference.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -86,15 +86,15 @@ void BM_KfPf(benchmark::State& state) {
 }
 BENCHMARK(BM_KfPf)->Arg(5)->Arg(20)->Arg(80)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
-void BM_KfPfNaive(benchmark::State& state) {
+void BM_KfPfBenchmarkReference(benchmark::State& state) {
   StationModel station;
   station.gravity = 9.81;
   KfPfParams params = kfpf_params_for(static_cast<int>(state.range(0)));
-  KfPfNaive filter(station, params, 1);
+  KfPfBenchmarkReference filter(station, params, 1);
   filter.reset(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero());
   feed(state, filter);
 }
-BENCHMARK(BM_KfPfNaive)->Arg(20)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KfPfBenchmarkReference)->Arg(20)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 } // namespace
 

@@ -1,5 +1,6 @@
 // fastrack simulate: write a simulated session folder (wire.md §4) from a station and a
 // scenario, deterministic per seed.
+#include <fastrack/fusion/units.hpp>
 #include "subcommand.hpp"
 
 #include <fastrack/sim/session_simulator.hpp>
@@ -23,7 +24,6 @@ std::string join(const std::vector<std::string>& items) {
 
 int run_simulate(const sim::SimulationOptions& options) {
   const sim::SimulationSummary s = sim::simulate_session(options);
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   std::printf(
       "session %s: %.1f s, %llu IMU samples, %llu SYNCs, %llu CAN frames\n",
       options.out.string().c_str(), s.duration_s, static_cast<unsigned long long>(s.imu_samples),
@@ -52,7 +52,7 @@ int run_simulate(const sim::SimulationOptions& options) {
               static_cast<unsigned long long>(s.missing_tpdo));
   const auto& e = s.imu_errors;
   std::printf("drawn gyro bias [%.4f %.4f %.4f] °/s, accel bias [%.4f %.4f %.4f] m/s²\n",
-              e.gyro_bias[0] * kDeg, e.gyro_bias[1] * kDeg, e.gyro_bias[2] * kDeg, e.accel_bias[0],
+              e.gyro_bias[0] * kDegPerRad, e.gyro_bias[1] * kDegPerRad, e.gyro_bias[2] * kDegPerRad, e.accel_bias[0],
               e.accel_bias[1], e.accel_bias[2]);
   return 0;
 }

@@ -1,4 +1,5 @@
 // OrientationScore (orientation_score.hpp).
+#include <fastrack/fusion/units.hpp>
 #include <fastrack/evaluate/orientation_score.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 
@@ -20,11 +21,10 @@ void OrientationScore::add(const Eigen::Quaterniond& estimate, const Eigen::Quat
 }
 
 ErrorStats OrientationScore::stats(double sum_sq, double max) const {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   ErrorStats s;
   if (n_ > 0) {
-    s.rmse_deg = kDeg * std::sqrt(sum_sq / static_cast<double>(n_));
-    s.max_deg = kDeg * max;
+    s.rmse_deg = kDegPerRad * std::sqrt(sum_sq / static_cast<double>(n_));
+    s.max_deg = kDegPerRad * max;
   }
   return s;
 }

@@ -1,5 +1,6 @@
 // Taps written into imu.log: the GX2 stream parsed as the session reader parses it,
 // each sample timed by the same clocks, the packets edited in place.
+#include <fastrack/fusion/units.hpp>
 #include <fastrack/perturb/imu_log_perturber.hpp>
 #include <fastrack/perturb/random_source.hpp>
 #include <fastrack/protocol/gx2.hpp>
@@ -16,7 +17,6 @@ namespace fastrack::perturb {
 
 namespace {
 
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 // Byte offsets of the fields in 0xC2 and 0xCB (wire.md §1): accel at 1, rate at 13.
 constexpr std::size_t kAccelOffset = 1;

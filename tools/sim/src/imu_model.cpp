@@ -1,3 +1,4 @@
+#include <fastrack/fusion/units.hpp>
 #include <fastrack/protocol/gx2_packet.hpp>
 #include <fastrack/sim/imu_model.hpp>
 
@@ -10,7 +11,6 @@ namespace fastrack::sim {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kG = gx2::kMetresPerSecond2PerG; // the device's unit
 constexpr double kMotorRamp = 0.1;                // s, motor spin-up / spin-down
 
@@ -37,12 +37,12 @@ ImuSensorModel::ImuSensorModel(const ImuErrors& errors, const MotorSignature& mo
     , period_(sample_period)
     , spindle_(spindle_imu.normalized())
     , rng_(std::move(rng)) {
-  drawn_.gyro_bias = normal3(errors_.gyro_bias_dps * kDeg);
+  drawn_.gyro_bias = normal3(errors_.gyro_bias_dps * kRadPerDeg);
   drawn_.gyro_scale = normal3(errors_.gyro_scale_ppm * 1e-6);
   drawn_.accel_bias = normal3(errors_.accel_bias_mg * 1e-3 * kG);
   drawn_.accel_scale = normal3(errors_.accel_scale_ppm * 1e-6);
   // Small non-orthogonality: off-diagonal terms of 1-sigma misalignment_deg.
-  const double m = errors_.accel_misalignment_deg * kDeg;
+  const double m = errors_.accel_misalignment_deg * kRadPerDeg;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       if (i != j) {
@@ -213,17 +213,17 @@ ImuReading ImuSensorModel::measure(const InertialTruth& truth, const MotorPhase&
   add_motor(truth, motor, r);
 
   // Gyro: scale, bias, bias random walk, white noise, saturation, quantisation.
-  bias_walk_ += normal3(errors_.gyro_bias_walk_dps * kDeg * std::sqrt(period_));
+  bias_walk_ += normal3(errors_.gyro_bias_walk_dps * kRadPerDeg * std::sqrt(period_));
   Eigen::Vector3d g = r.gyro.cwiseProduct(Eigen::Vector3d::Ones() + drawn_.gyro_scale) +
-                      drawn_.gyro_bias + bias_walk_ + normal3(errors_.gyro_noise_dps * kDeg);
+                      drawn_.gyro_bias + bias_walk_ + normal3(errors_.gyro_noise_dps * kRadPerDeg);
   // Accelerometer: misalignment, scale, bias, noise, saturation, quantisation.
   Eigen::Vector3d a = (drawn_.accel_misalignment * r.accel)
                           .cwiseProduct(Eigen::Vector3d::Ones() + drawn_.accel_scale) +
                       drawn_.accel_bias + normal3(errors_.accel_noise_mg * 1e-3 * kG);
   for (int i = 0; i < 3; ++i) {
     // The A/D saturates: a clipped value stays at the limit after quantisation.
-    const double g_limit = errors_.gyro_saturation_dps * kDeg;
-    g[i] = clip(quantise(clip(g[i], g_limit), errors_.gyro_lsb_dps * kDeg), g_limit);
+    const double g_limit = errors_.gyro_saturation_dps * kRadPerDeg;
+    g[i] = clip(quantise(clip(g[i], g_limit), errors_.gyro_lsb_dps * kRadPerDeg), g_limit);
     const double a_limit = errors_.accel_saturation_g;
     a[i] = kG * clip(quantise(clip(a[i] / kG, a_limit), errors_.accel_lsb_mg * 1e-3), a_limit);
   }

@@ -1,3 +1,4 @@
+#include <fastrack/fusion/units.hpp>
 #include <fastrack/sim/operator_errors.hpp>
 #include <fastrack/sim/operator_model.hpp>
 #include <fastrack/sim/random_streams.hpp>
@@ -21,7 +22,6 @@ Eigen::Quaterniond quat(const config::Quat& q) {
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
 }
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kHolderLift = 0.10;    // m, straight up out of the holder
 constexpr double kMaxTransitRate = 3.0; // rad/s, peak of a transit's turn (well below 300 °/s)
 constexpr double kMaxSpinRate = 4.4;    // rad/s (≈ 250 °/s) when a spin has no duration
@@ -180,7 +180,7 @@ private:
   }
 
   Eigen::Quaterniond visit_orientation(const config::Bolt& b) {
-    const double spread = sc_.op.yaw_spread_deg * kDeg;
+    const double spread = sc_.op.yaw_spread_deg * kRadPerDeg;
     const double yaw = std::clamp(normal(spread), -2.5 * spread, 2.5 * spread);
     return orientation_at_bolt(b, sc_.op.standpoint, yaw);
   }

@@ -5,7 +5,7 @@
 // new face until it has enough distinct ones.
 #pragma once
 
-#include <fastrack/fusion/calibration_pose_finder.hpp>
+#include <fastrack/fusion/calibration/calibration_pose_finder.hpp>
 
 #include <optional>
 #include <string>

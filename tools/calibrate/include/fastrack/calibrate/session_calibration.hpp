@@ -4,9 +4,9 @@
 #pragma once
 
 #include <fastrack/config/station.hpp>
-#include <fastrack/fusion/accel_calibration.hpp>
-#include <fastrack/fusion/accel_calibration_misalignment.hpp>
-#include <fastrack/fusion/calibration_pose_finder.hpp>
+#include <fastrack/fusion/calibration/accel_calibration.hpp>
+#include <fastrack/fusion/calibration/accel_calibration_misalignment.hpp>
+#include <fastrack/fusion/calibration/calibration_pose_finder.hpp>
 
 #include <filesystem>
 #include <optional>

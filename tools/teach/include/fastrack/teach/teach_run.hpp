@@ -5,7 +5,7 @@
 #pragma once
 
 #include <fastrack/config/station.hpp>
-#include <fastrack/fusion/pivot_calibration.hpp>
+#include <fastrack/fusion/calibration/pivot_calibration.hpp>
 #include <fastrack/fusion/tracker.hpp>
 #include <fastrack/teach/bolt_teacher.hpp>
 #include <fastrack/teach/taught_station.hpp>
