@@ -278,18 +278,16 @@ void StationDaemon::on_balancer_event(const balancer::BalancerEvent& event) {
   }
   log_line(std::string("balancer: ") + balancer::to_string(event.kind) +
            (event.detail.empty() ? "" : ": " + event.detail));
-  if (!balancer_valid_) {
-    handle(interlock_.update_links(host_clock::now(), links()));
-  }
+  // No interlock update here: staleness is judged by the watchdog's periodic check alone
+  // (the balancer's own validity check runs on a timer of its own, and after a stall of
+  // the loop it says "stale" just before the waiting frames are read).
 }
 
 void StationDaemon::on_gx2_event(const gx2::Gx2Event& event) {
   imu_streaming_ = event.kind == gx2::Gx2EventKind::Streaming;
   log_line(std::string("imu: ") + gx2::to_string(event.kind) +
            (event.detail.empty() ? "" : ": " + event.detail));
-  if (!imu_streaming_) {
-    handle(interlock_.update_links(host_clock::now(), links()));
-  }
+  // The watchdog's next periodic check judges the link (no interlock update here).
 }
 
 void StationDaemon::on_tool_event(const toolctl::ToolEvent& event) {

@@ -236,8 +236,16 @@ void Interlock::check_link(FaultKind f, TimeNs last, TimeNs limit, TimeNs& late_
     raise(f); // never heard of: nothing to debounce
     return;
   }
+  // Lateness is judged only by the periodic check, in processing time. Any other input may
+  // be one of a backlog read after the loop was held up: it carries its own (old) arrival
+  // time while now_ has moved on with a fresher input, so it would find a link late whose
+  // samples are waiting to be read a moment later.
+  if (!periodic_check_) {
+    return;
+  }
   // First late check: a warning. The loop may have been held up with the samples already
-  // waiting to be read; a second check, later, that still finds the link late is a fault.
+  // waiting to be read; the next periodic check, at least stale_confirm_ms later, comes after
+  // that backlog, so if it still finds the link late (no fresh sample between), it is a fault.
   if (late_at == kNever) {
     late_at = now_;
     emit(EventKind::LateWarning).fault = f;

@@ -194,7 +194,10 @@ void Interlock::merge_links(const LinkTimes& links) {
 std::span<const Event> Interlock::update_links(TimeNs now, const LinkTimes& links) {
   begin(now);
   merge_links(links);
-  return finish();
+  periodic_check_ = true;
+  const auto events = finish();
+  periodic_check_ = false;
+  return events;
 }
 
 std::span<const Event> Interlock::update_tool_status(const ToolStatus& status) {

@@ -96,12 +96,44 @@ TEST_F(InterlockTest, ASecondCheckTooSoonAfterTheWarningDoesNotFault) {
   arm();
   now += 60'000'000;
   keep(il.update_links(now, {imu_last, now, now}));
-  now += 2'000'000; // a tool status 2 ms later, before the loop read the serial line
+  now += 2'000'000; // a second periodic check only 2 ms later
   keep(il.update_links(now, {imu_last, now, now}));
   EXPECT_EQ(find(EventKind::Fault), nullptr);
   now += 8'000'000; // 10 ms after the warning, still nothing
   keep(il.update_links(now, {imu_last, now, now}));
   EXPECT_NE(find(EventKind::Fault), nullptr);
+}
+
+// The loop was held up 120 ms. Its watchdog finds the IMU late (a warning); then it reads
+// the backlog: a tool status timed now and later, and the IMU samples that waited, each
+// with its own old arrival time, which is more than the limit behind the status. None of
+// these may confirm the fault: only the next periodic check judges, and by then the
+// backlog has been read.
+TEST_F(InterlockTest, TheBacklogReadAfterAStallNeverConfirmsAStalenessFault) {
+  arm();
+  const TimeNs stalled_from = now;
+  now += 120'000'000;
+  keep(il.update_links(now, {imu_last, now, now}));
+  ASSERT_NE(find(EventKind::LateWarning), nullptr);
+  std::vector<Event> all;
+  for (int i = 1; i <= 12; ++i) {
+    now += 1'500'000; // the tool status of the backlog, 1.5 ms apart
+    const auto st = il.update_tool_status(status_now());
+    all.insert(all.end(), st.begin(), st.end());
+    const TimeNs arrival = stalled_from + i * kStep; // the samples that waited
+    const auto tr = il.update_track(at(idx("B1")), arrival, {arrival, arrival, now});
+    all.insert(all.end(), tr.begin(), tr.end());
+  }
+  EXPECT_TRUE(std::none_of(all.begin(), all.end(), [](const Event& e) {
+    return e.kind == EventKind::Fault;
+  })) << "a backlog sample judged against a fresher input's time";
+  EXPECT_FALSE(has_fault(FaultKind::ImuStale));
+  EXPECT_TRUE(il.command().enable);
+  imu_last = now; // the last of the backlog arrived just now
+  tick(kStep);
+  EXPECT_EQ(find(EventKind::Fault), nullptr);
+  EXPECT_EQ(count(EventKind::LateWarning), 0);
+  EXPECT_TRUE(il.command().enable);
 }
 
 TEST_F(InterlockTest, StoppedStreamFaultsWithinTwoChecksOfTheLimit) {

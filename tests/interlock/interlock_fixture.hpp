@@ -79,7 +79,8 @@ public: // the parameterised removals drive the fixture from outside
   }
 
   // Each call advances time one step. Tool link: every call below that talks
-  // to the tool refreshes it; track() keeps it fresh with a status poll.
+  // to the tool refreshes it; track() keeps it fresh with a status poll, and runs the
+  // daemon's periodic check of the step (the only update that judges staleness).
   void track(const TrackState& s) {
     now += kStep;
     std::vector<Event> all;
@@ -87,6 +88,8 @@ public: // the parameterised removals drive the fixture from outside
     all.assign(e.begin(), e.end());
     auto p = il.update_tool_status(status_now());
     all.insert(all.end(), p.begin(), p.end());
+    auto w = il.update_links(now, links());
+    all.insert(all.end(), w.begin(), w.end());
     last = all;
   }
   void tick(TimeNs dt) {

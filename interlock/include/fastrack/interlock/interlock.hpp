@@ -29,9 +29,12 @@
 //     ConfigMismatch and ResultMissing (cleared by the reset itself).
 //   A Modbus error or a Pset mismatch also drops the Pset confirmation: the
 //   tool is enabled again only after a fresh readback of the due bolt.
-// Staleness is debounced: a link older than its limit at one check is a LateWarning
-// (the loop may just not have read what has arrived); the fault needs a second check,
-// at least stale_confirm_ms later, that still finds it late.
+// Staleness is debounced and judged in processing time: only the periodic check
+// (update_links, the watchdog timer) finds a link late. Late at one check is a LateWarning
+// (the loop may just not have read what has arrived); the fault needs a later periodic
+// check, at least stale_confirm_ms after the warning, that still finds it late with no
+// fresh sample between. Other updates only clear (a fresh sample); one late arrival, or a
+// backlog read after a stall, never raises a staleness fault.
 // Visits and hysteresis: Blocked is emitted once per visit at a bolt that is not
 // due; the bolt whose result (OK or NOK) just came does not count as visited anew
 // until the tip has been away from it for departure_ms (the estimate swings out and
@@ -119,7 +122,8 @@ public:
 
   /// One tracker output; `links` are the links' last-sample times at `now`.
   std::span<const Event> update_track(const TrackState& track, TimeNs now, const LinkTimes& links);
-  /// Periodic check (the watchdog timer): staleness and result timeout even when no sample comes.
+  /// Periodic check (the watchdog timer), `now` in processing time: staleness (the only update
+  /// that raises it) and result timeout even when no sample comes.
   std::span<const Event> update_links(TimeNs now, const LinkTimes& links);
   /// Tool-controller inputs; each also counts as a successful transaction at its time.
   std::span<const Event> update_tool_status(const ToolStatus& status);
@@ -200,7 +204,8 @@ private:
   TimeNs imu_late_at_ = kNever; ///< first check that found the link late (warning)
   TimeNs balancer_late_at_ = kNever;
   TimeNs tool_late_at_ = kNever;
-  TimeNs outside_since_ = kNever;            ///< enabled, tip outside the shape proper since
+  bool periodic_check_ = false;   ///< inside update_links: the only update that judges lateness
+  TimeNs outside_since_ = kNever; ///< enabled, tip outside the shape proper since
   std::uint64_t modbus_error_exchanges_ = 0; ///< LinkTimes::tool_exchanges at the error
   bool left_holder_ = false;                 ///< the tool was lifted (or enabled) during this cycle
   bool anchor_pending_ = false; ///< resumed: waiting for the holder or the last done bolt
