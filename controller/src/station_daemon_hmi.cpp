@@ -212,7 +212,7 @@ hmi::Snapshot StationDaemon::hmi_snapshot() {
                 st.balancer_age_ms};
   s.tool = {st.tool_link_up &&
                 (st.faults & (interlock::bit(interlock::FaultKind::ToolLinkStale) |
-                              interlock::bit(interlock::FaultKind::ModbusError))) == 0,
+                              interlock::bit(interlock::FaultKind::ToolLinkError))) == 0,
             st.tool_age_ms};
   s.faults = st.fault_text;
   s.alarm = st.alarm;

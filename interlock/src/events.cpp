@@ -84,8 +84,8 @@ const char* to_string(FaultKind f) {
     return "balancer stale";
   case FaultKind::ToolLinkStale:
     return "tool link stale";
-  case FaultKind::ModbusError:
-    return "Modbus error";
+  case FaultKind::ToolLinkError:
+    return "tool link error";
   case FaultKind::TrackerInvalid:
     return "tracker invalid";
   case FaultKind::TrackerDiverged:

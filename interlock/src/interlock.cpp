@@ -258,11 +258,11 @@ void Interlock::refresh_link_faults() {
   check_link(FaultKind::ImuStale, links_.imu, imu_stale_ns_, imu_late_at_);
   check_link(FaultKind::BalancerStale, links_.balancer, balancer_stale_ns_, balancer_late_at_);
   check_link(FaultKind::ToolLinkStale, links_.tool, tool_stale_ns_, tool_late_at_);
-  if (has(FaultKind::ModbusError) &&
+  if (has(FaultKind::ToolLinkError) &&
       links_.tool_exchanges >=
           modbus_error_exchanges_ +
               static_cast<std::uint64_t>(std::max(1, params_.config.modbus_clear_exchanges))) {
-    clear(FaultKind::ModbusError); // a run of good exchanges: the link is healthy again
+    clear(FaultKind::ToolLinkError); // a run of good exchanges: the link is healthy again
   }
 }
 
@@ -273,7 +273,7 @@ void Interlock::raise(FaultKind f) {
   faults_ |= bit(f);
   emit(EventKind::Fault).fault = f;
   switch (f) {
-  case FaultKind::ModbusError:
+  case FaultKind::ToolLinkError:
   case FaultKind::ConfigMismatch:
     // The tool controller's registers can no longer be trusted to hold the
     // due bolt's Pset: ask again and wait for a fresh readback.

@@ -326,7 +326,7 @@ std::span<const Event> Interlock::update_tool_error(TimeNs t, int /*code*/,
   modbus_error_at_ = now_;
   // The good exchanges that clear it are counted from here (another error restarts it).
   modbus_error_exchanges_ = good_exchanges != 0 ? good_exchanges : links_.tool_exchanges;
-  raise(FaultKind::ModbusError);
+  raise(FaultKind::ToolLinkError);
   return finish();
 }
 
@@ -356,8 +356,8 @@ std::span<const Event> Interlock::update_command(OperatorCommand command, TimeNs
     }
     break;
   case OperatorCommand::FaultReset:
-    if (has(FaultKind::ModbusError) && links_.tool != kNever && links_.tool > modbus_error_at_) {
-      clear(FaultKind::ModbusError);
+    if (has(FaultKind::ToolLinkError) && links_.tool != kNever && links_.tool > modbus_error_at_) {
+      clear(FaultKind::ToolLinkError);
     }
     if (has(FaultKind::ToolFault) && !tool_fault_bit_) {
       clear(FaultKind::ToolFault);

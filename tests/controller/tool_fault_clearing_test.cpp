@@ -118,7 +118,7 @@ private:
     for (const auto& e : events) {
       events_.push_back(e);
       if (e.kind == interlock::EventKind::FaultCleared &&
-          e.fault == interlock::FaultKind::ModbusError && !cleared_at) {
+          e.fault == interlock::FaultKind::ToolLinkError && !cleared_at) {
         cleared_at = driver_->good_exchanges();
       }
     }
@@ -152,9 +152,9 @@ TEST(ToolFaultClearing, ATimeoutBurstClearsItselfAfterTenGoodExchanges) {
   ASSERT_TRUE(loop.run_until([&] { return confirmed(loop); }, 10s)) << "Pset never read back";
 
   EXPECT_NE(sim.control("silence 300").find("silence_ms"), std::string::npos);
-  ASSERT_TRUE(loop.run_until([&] { return loop.has(interlock::FaultKind::ModbusError); }, 5s))
+  ASSERT_TRUE(loop.run_until([&] { return loop.has(interlock::FaultKind::ToolLinkError); }, 5s))
       << "a 300 ms silence must time the requests out";
-  ASSERT_TRUE(loop.run_until([&] { return !loop.has(interlock::FaultKind::ModbusError); }, 10s))
+  ASSERT_TRUE(loop.run_until([&] { return !loop.has(interlock::FaultKind::ToolLinkError); }, 10s))
       << "the Modbus error never cleared by itself";
   ASSERT_FALSE(loop.faults().empty());
   ASSERT_TRUE(loop.cleared_at);
@@ -171,7 +171,7 @@ TEST(ToolFaultClearing, ATimeoutBurstClearsItselfAfterTenGoodExchanges) {
   std::size_t fault_at = 0;
   while (fault_at < loop.events().size() &&
          !(loop.events()[fault_at].kind == interlock::EventKind::Fault &&
-           loop.events()[fault_at].fault == interlock::FaultKind::ModbusError)) {
+           loop.events()[fault_at].fault == interlock::FaultKind::ToolLinkError)) {
     ++fault_at;
   }
   EXPECT_TRUE(loop.run_until([&] { return loop.pset_confirmed(); }, 5s));
@@ -186,7 +186,7 @@ TEST(ToolFaultClearing, APsetMismatchStaysLatchedUntilAReset) {
   Loop loop(sim.endpoint(), one_bolt_station());
   ASSERT_TRUE(loop.run_until([&] { return loop.has(interlock::FaultKind::ConfigMismatch); }, 10s))
       << "PSET_ACTIVE ≠ PSET_SELECT must be a configuration fault";
-  EXPECT_FALSE(loop.has(interlock::FaultKind::ModbusError));
+  EXPECT_FALSE(loop.has(interlock::FaultKind::ToolLinkError));
   const std::uint64_t before = loop.exchanges();
   // Many good exchanges later (polls go on): still latched, never confirmed.
   loop.run_until([&] { return loop.exchanges() > before + 50; }, 10s);

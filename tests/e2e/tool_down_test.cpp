@@ -54,14 +54,14 @@ TEST(E2eToolDown, StationdReportsTheFaultReconnectsAndTheNextBoltRuns) {
   // The tool's own faults: the link gone stale, or a Modbus request that failed.
   const auto tool_fault = [](const journal::EventRecord& e) {
     return e.message.find("tool link stale") != std::string::npos ||
-           e.message.find("Modbus error") != std::string::npos;
+           e.message.find("tool link error") != std::string::npos;
   };
   for (const auto& e : stack.journal_events()) {
     const double t = static_cast<double>(e.time) / 1e9;
     if (!tool_fault(e)) {
       continue;
     }
-    if (e.message.find("Modbus error") != std::string::npos && t <= run_end) {
+    if (e.message.find("tool link error") != std::string::npos && t <= run_end) {
       modbus_raised += e.kind == "Fault" ? 1 : 0;
       modbus_cleared += e.kind == "FaultCleared" ? 1 : 0;
     }
@@ -74,7 +74,7 @@ TEST(E2eToolDown, StationdReportsTheFaultReconnectsAndTheNextBoltRuns) {
   }
   ASSERT_TRUE(fault_wall) << "no Fault event in the journal after the tool went down";
   ASSERT_TRUE(cleared_wall) << "no FaultCleared: tool link stale after the tool came back";
-  EXPECT_EQ(modbus_cleared, modbus_raised) << "every Modbus error cleared by itself, journalled";
+  EXPECT_EQ(modbus_cleared, modbus_raised) << "every tool link error cleared by itself, journalled";
   std::printf("tool-down -> Fault journalled after %.0f ms; tool back -> FaultCleared after "
               "%.0f ms\n",
               (*fault_wall - down_wall) * 1e3, (*cleared_wall - up_wall) * 1e3);

@@ -194,7 +194,7 @@ async function main() {
       if (m.type === "hello") {
         supervisor.token = m.token;
         supervisor.ws.send(JSON.stringify({ type: "login", name: "line-lead", pin: PIN, token: m.token }));
-      } else if (m.type === "state" && /Modbus error|result missing/.test(m.faults) &&
+      } else if (m.type === "state" && /tool link error|result missing/.test(m.faults) &&
         Date.now() - supervisor.last > 1000) {
         supervisor.last = Date.now();
         supervisor.resets += 1;

@@ -27,8 +27,8 @@ TEST(Describe, NamesFaultsAndUnknownBolts) {
   const config::Station s = make_station();
   Event e;
   e.kind = EventKind::Fault;
-  e.fault = FaultKind::ModbusError;
-  EXPECT_EQ(describe(e, s), "Fault: Modbus error");
+  e.fault = FaultKind::ToolLinkError;
+  EXPECT_EQ(describe(e, s), "Fault: tool link error");
   EXPECT_EQ(bolt_id(s, 4), "B5");
   EXPECT_EQ(bolt_id(s, 5), "");
   EXPECT_EQ(bolt_id(s, kNoBolt), "");

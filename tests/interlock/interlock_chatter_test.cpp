@@ -164,13 +164,13 @@ TEST_F(InterlockTest, ModbusTimeoutClearsItselfAfterARunOfGoodExchanges) {
   keep(il.update_links(now, with_exchanges(links(), exchanges)));
   now += kStep;
   keep(il.update_tool_error(now, 110, exchanges));
-  EXPECT_TRUE(has_fault(FaultKind::ModbusError));
+  EXPECT_TRUE(has_fault(FaultKind::ToolLinkError));
   EXPECT_FALSE(il.command().enable);
   for (int i = 0; i < 9; ++i) {
     now += kStep;
     keep(il.update_links(now, with_exchanges(links(), ++exchanges)));
   }
-  EXPECT_TRUE(has_fault(FaultKind::ModbusError)) << "9 good exchanges are not enough";
+  EXPECT_TRUE(has_fault(FaultKind::ToolLinkError)) << "9 good exchanges are not enough";
   // Another timeout in the run starts the count again.
   now += kStep;
   keep(il.update_tool_error(now, 110, exchanges));
@@ -178,11 +178,11 @@ TEST_F(InterlockTest, ModbusTimeoutClearsItselfAfterARunOfGoodExchanges) {
     now += kStep;
     keep(il.update_links(now, with_exchanges(links(), ++exchanges)));
   }
-  EXPECT_TRUE(has_fault(FaultKind::ModbusError));
+  EXPECT_TRUE(has_fault(FaultKind::ToolLinkError));
   now += kStep;
   keep(il.update_links(now, with_exchanges(links(), ++exchanges)));
   ASSERT_NE(find(EventKind::FaultCleared), nullptr);
-  EXPECT_EQ(find(EventKind::FaultCleared)->fault, FaultKind::ModbusError);
+  EXPECT_EQ(find(EventKind::FaultCleared)->fault, FaultKind::ToolLinkError);
   // The registers are read back again before the tool is enabled.
   track(at(idx("B1")));
   EXPECT_EQ(il.status().reason, DisableReason::PsetPending);

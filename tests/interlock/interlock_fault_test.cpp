@@ -181,20 +181,20 @@ TEST_F(InterlockTest, ToolLinkStaleFaults) {
   EXPECT_TRUE(il.command().enable);
 }
 
-TEST_F(InterlockTest, ModbusErrorNeedsASuccessfulTransactionAndAReset) {
+TEST_F(InterlockTest, ToolLinkErrorNeedsASuccessfulTransactionAndAReset) {
   arm();
   now += kStep;
   keep(il.update_tool_error(now, 110));
-  EXPECT_TRUE(has_fault(FaultKind::ModbusError));
+  EXPECT_TRUE(has_fault(FaultKind::ToolLinkError));
   EXPECT_FALSE(il.status().pset_confirmed); // the registers must be read back again
   EXPECT_NE(find(EventKind::PsetRequested), nullptr);
   command(OperatorCommand::FaultReset); // no transaction since: stays
-  EXPECT_TRUE(has_fault(FaultKind::ModbusError));
+  EXPECT_TRUE(has_fault(FaultKind::ToolLinkError));
   track(at(idx("B1"))); // status poll succeeds
-  EXPECT_TRUE(has_fault(FaultKind::ModbusError));
+  EXPECT_TRUE(has_fault(FaultKind::ToolLinkError));
   EXPECT_FALSE(il.command().enable);
   command(OperatorCommand::FaultReset);
-  EXPECT_FALSE(has_fault(FaultKind::ModbusError));
+  EXPECT_FALSE(has_fault(FaultKind::ToolLinkError));
   track(at(idx("B1")));
   EXPECT_EQ(il.status().reason, DisableReason::PsetPending);
   readback();

@@ -92,7 +92,7 @@ TEST_F(InterlockTest, SensorFaultDuringARundownDoesNotCutIt) {
   EXPECT_EQ(il.status().reason, DisableReason::Fault);
 }
 
-TEST_F(InterlockTest, ModbusErrorDuringARundownEndsIt) {
+TEST_F(InterlockTest, ToolLinkErrorDuringARundownEndsIt) {
   arm();
   tool_running = true;
   status();
@@ -101,7 +101,7 @@ TEST_F(InterlockTest, ModbusErrorDuringARundownEndsIt) {
   EXPECT_FALSE(il.command().enable);
   EXPECT_FALSE(il.status().rundown);
   ASSERT_NE(find(EventKind::Fault), nullptr);
-  EXPECT_EQ(find(EventKind::Fault)->fault, FaultKind::ModbusError);
+  EXPECT_EQ(find(EventKind::Fault)->fault, FaultKind::ToolLinkError);
 }
 
 TEST_F(InterlockTest, OkAdvancesTheSequenceAndRequestsTheNextPset) {

@@ -56,7 +56,8 @@ enum class FaultKind : std::uint32_t {
   ImuStale = 1u << 0,
   BalancerStale = 1u << 1,
   ToolLinkStale = 1u << 2,
-  ModbusError = 1u << 3,
+  ToolLinkError =
+      1u << 3, ///< the tool controller link failed (timeout, lost link; Modbus or Open Protocol)
   TrackerInvalid = 1u << 4,
   TrackerDiverged = 1u << 5, ///< tip_sigma above InterlockParams::max_tip_sigma_m
   ConfigMismatch = 1u << 6,  ///< PSET_ACTIVE / result Pset ≠ the requested one

@@ -13,7 +13,7 @@
 //
 // A rundown (RUNNING seen while enabled) keeps the tool enabled until its
 // result, whatever the tip does. Faults during a rundown:
-//   - Modbus error, tool link stale, tool FAULT bit, Pset mismatch: end it at
+//   - tool link error, tool link stale, tool FAULT bit, Pset mismatch: end it at
 //     once (we cannot see or trust the tool controller any more);
 //   - IMU/balancer stale, tracker invalid or diverged: do not cut it. The
 //     position was verified when it started, and cutting a started rundown
@@ -22,12 +22,12 @@
 // Fault recovery:
 //   - clear by themselves when the condition clears: ImuStale, BalancerStale,
 //     ToolLinkStale, TrackerInvalid, HeadingUnobserved, TrackerDiverged;
-//   - ModbusError (a timeout, a lost link) clears by itself after
+//   - ToolLinkError (a timeout, a lost link) clears by itself after
 //     modbus_clear_exchanges good exchanges since the last error, or with a reset after
 //     one good exchange;
 //   - need the condition cleared and then FaultReset: ToolFault (FAULT bit off),
 //     ConfigMismatch and ResultMissing (cleared by the reset itself).
-//   A Modbus error or a Pset mismatch also drops the Pset confirmation: the
+//   A tool link error or a Pset mismatch also drops the Pset confirmation: the
 //   tool is enabled again only after a fresh readback of the due bolt.
 // Staleness is debounced and judged in processing time: only the periodic check
 // (update_links, the watchdog timer) finds a link late. Late at one check is a LateWarning
@@ -129,7 +129,8 @@ public:
   std::span<const Event> update_tool_status(const ToolStatus& status);
   std::span<const Event> update_pset_readback(const PsetReadback& readback);
   std::span<const Event> update_tool_result(const ToolResult& result);
-  /// A failed Modbus transaction (timeout, exception, connection lost).
+  /// A failed exchange with the tool controller (Modbus or Open Protocol: timeout,
+  /// exception, connection lost): a ToolLinkError.
   /// `good_exchanges`: the driver's good-exchange count at the error (0: the last known).
   std::span<const Event> update_tool_error(TimeNs t, int code, std::uint64_t good_exchanges = 0);
   std::span<const Event> update_command(OperatorCommand command, TimeNs t);
