@@ -79,8 +79,12 @@ std::span<const Event> Interlock::update_track(const TrackState& track, TimeNs n
   // freshly, that the tool is neither enabled nor running: the alarm is for a tool
   // that ran while it should not have, and its controller's word says it did not
   // (a RUNNING or a result it reports while disabled is RunningDisabled).
+  // Timed by the sample's own time (the device's clock mapped to the host's), not by when
+  // it was read: samples that waited in the serial line's buffer (a loaded host, a fast
+  // replay) describe vibration from before they were read.
+  const TimeNs sampled_at = track.t > 0 ? std::min(track.t, now_) : now_;
   const bool late_detection =
-      last_result_at_ != kNever && now_ - last_result_at_ <= fastening_lag_ns_;
+      last_result_at_ != kNever && sampled_at - last_result_at_ <= fastening_lag_ns_;
   // The controller reports its status on a change; while the link keeps exchanging, the
   // last status it reported still stands, so the status is as fresh as the link.
   const TimeNs status_holds_at = std::max(tool_status_at_, links_.tool);

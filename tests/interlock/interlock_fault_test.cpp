@@ -51,6 +51,29 @@ TEST_F(InterlockTest, ImuRundownWhileTheControllerReportsItDisabledIsNoAlarm) {
   EXPECT_EQ(find(EventKind::Alarm)->alarm, AlarmKind::RunningDisabled);
 }
 
+// The IMU's late echo of an enabled rundown, read only 1.2 s after its result (the samples
+// waited in the serial line's buffer): its own time says 0.3 s, so it is that rundown's echo.
+// The same vibration sampled 1.5 s after the result is a bypass.
+TEST_F(InterlockTest, AnEchoReadLateIsTimedByItsSampleNotByItsReading) {
+  arm();
+  rundown(true);
+  const TimeNs result_at = now;
+  TrackState echo = away();
+  echo.fastening = true;
+  now = result_at + 1'200'000'000;
+  echo.t = result_at + 300'000'000;
+  keep(il.update_track(echo, now, links()));
+  EXPECT_EQ(find(EventKind::Alarm), nullptr) << "an echo 0.3 s after the result is no bypass";
+  echo.fastening = false;
+  keep(il.update_track(echo, now, links()));
+  now += 300'000'000;
+  echo.fastening = true;
+  echo.t = result_at + 1'500'000'000;
+  keep(il.update_track(echo, now, links()));
+  ASSERT_NE(find(EventKind::Alarm), nullptr);
+  EXPECT_EQ(find(EventKind::Alarm)->alarm, AlarmKind::Bypass);
+}
+
 TEST_F(InterlockTest, ImuRundownWithTheControllersReportStaleIsABypass) {
   // Its report is older than the tool staleness limit: it cannot vouch.
   echo_known = true;
