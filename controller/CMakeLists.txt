@@ -1,4 +1,5 @@
 # controller/: stationd (the daemon) and its journal.
+add_subdirectory(realtime)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/journal/CMakeLists.txt)
   add_subdirectory(journal)
 endif()
@@ -17,7 +18,7 @@ if(TARGET fastrack_journal AND TARGET fastrack_toolctl AND TARGET fastrack_gx2 A
   target_link_libraries(fastrack_controller
     PUBLIC fastrack_interlock fastrack_journal fastrack_plant fastrack_toolctl fastrack_gx2 fastrack_balancer
            fastrack_session fastrack_station_model fastrack_fusion fastrack_config Boost::boost
-           fastrack_hmi fastrack_teach
+           fastrack_hmi fastrack_teach fastrack_realtime
     PRIVATE fastrack_build_flags)
   add_executable(stationd ${CMAKE_CURRENT_SOURCE_DIR}/src/stationd_main.cpp)
   target_link_libraries(stationd PRIVATE fastrack_controller fastrack_build_flags CLI11::CLI11)

@@ -7,7 +7,7 @@ find_package(OpenSSL REQUIRED)
 file(GLOB hmi_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 fastrack_library(fastrack_hmi SOURCES ${hmi_sources}
   PUBLIC fastrack_config fastrack_interlock Boost::boost Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json OpenSSL::Crypto)
+  PRIVATE nlohmann_json::nlohmann_json OpenSSL::Crypto fastrack_realtime)
 
 file(GLOB hmi_web_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/*)
 set(FASTRACK_HMI_WEB_BUILD_DIR ${CMAKE_BINARY_DIR}/share/fastrack/hmi CACHE INTERNAL "")

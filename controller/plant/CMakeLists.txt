@@ -2,4 +2,4 @@
 # thread of its own.
 file(GLOB plant_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 fastrack_library(fastrack_plant SOURCES ${plant_sources}
-  PUBLIC fastrack_journal fastrack_config PRIVATE PkgConfig::MOSQUITTO Threads::Threads)
+  PUBLIC fastrack_journal fastrack_config PRIVATE PkgConfig::MOSQUITTO Threads::Threads fastrack_realtime)

@@ -1,6 +1,6 @@
 #include "journal_writer.hpp"
 
-#include "realtime.hpp"
+#include <fastrack/controller/realtime.hpp>
 
 #include <exception>
 #include <future>

@@ -1,6 +1,6 @@
 #include "log_writer.hpp"
 
-#include "realtime.hpp"
+#include <fastrack/controller/realtime.hpp>
 
 namespace fastrack::controller {
 

@@ -1,10 +1,10 @@
 #include "station_daemon.hpp"
 
-#include "realtime.hpp"
 #include "tool_event_adapter.hpp"
 
 #include <fastrack/balancer/balancer_station.hpp>
 #include <fastrack/config/station_model.hpp>
+#include <fastrack/controller/realtime.hpp>
 #include <fastrack/gx2/gx2_station.hpp>
 #include <fastrack/interlock/describe.hpp>
 #include <fastrack/journal/interlock_records.hpp>

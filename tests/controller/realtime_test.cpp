@@ -1,7 +1,7 @@
 // stationd's real-time request (issue 12): SCHED_FIFO for the calling thread, said in one
 // line whether granted or not (a warning, never a failure), and normal_priority() for the
 // threads that must not inherit it (the journal writer).
-#include "realtime.hpp"
+#include <fastrack/controller/realtime.hpp>
 
 #include <gtest/gtest.h>
 

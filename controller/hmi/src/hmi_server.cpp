@@ -1,6 +1,7 @@
 #include "page_files.hpp"
 #include "web_origin.hpp"
 
+#include <fastrack/controller/realtime.hpp>
 #include <fastrack/hmi/hmi_server.hpp>
 
 #include <boost/asio/ip/tcp.hpp>
@@ -15,8 +16,6 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <pthread.h>
-#include <sched.h>
 #include <stdexcept>
 #include <thread>
 
@@ -420,11 +419,10 @@ void HmiServer::start() {
   Core& c = *core_;
   if (!c.thread.joinable()) {
     c.thread = std::thread([&c] {
-      // Off the enable path: stationd's loop may run SCHED_FIFO (controller/src/realtime.hpp),
+      // Off the enable path: stationd's loop may run SCHED_FIFO (fastrack/controller/realtime.hpp),
       // and a thread inherits it; the page server must never compete with the loop or the
       // tool driver at their priority.
-      sched_param normal{};
-      ::pthread_setschedparam(::pthread_self(), SCHED_OTHER, &normal);
+      controller::normal_priority();
       c.io.run();
     });
   }

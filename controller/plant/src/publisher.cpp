@@ -1,5 +1,6 @@
 #include "mqtt_client.hpp"
 
+#include <fastrack/controller/realtime.hpp>
 #include <fastrack/journal/journal.hpp>
 #include <fastrack/journal/outbox_reader.hpp>
 #include <fastrack/plant/publisher.hpp>
@@ -9,8 +10,6 @@
 #include <deque>
 #include <fstream>
 #include <map>
-#include <pthread.h>
-#include <sched.h>
 #include <unordered_map>
 
 namespace fastrack::plant {
@@ -77,11 +76,10 @@ void Publisher::start() {
   if (!thread_.joinable()) {
     stop_ = false;
     thread_ = std::thread([this] {
-      // Off the enable path: stationd's loop may run SCHED_FIFO (controller/src/realtime.hpp),
+      // Off the enable path: stationd's loop may run SCHED_FIFO (fastrack/controller/realtime.hpp),
       // and a thread inherits it; the publisher must never compete with the loop or the tool
       // driver at their priority.
-      sched_param normal{};
-      ::pthread_setschedparam(::pthread_self(), SCHED_OTHER, &normal);
+      controller::normal_priority();
       run();
     });
   }

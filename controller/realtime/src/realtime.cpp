@@ -1,4 +1,4 @@
-#include "realtime.hpp"
+#include <fastrack/controller/realtime.hpp>
 
 #include <cerrno>
 #include <cstring>

@@ -18,7 +18,8 @@ struct RealtimeOutcome {
 /// mlockall. Threads created afterwards inherit the policy; see normal_priority().
 RealtimeOutcome request_realtime(int priority);
 
-/// Back to SCHED_OTHER for the calling thread (the journal writer and other slow work).
+/// Back to SCHED_OTHER for the calling thread: every thread off the enable path (journal and
+/// log writers, the plant publisher, the HMI server) calls it first.
 void normal_priority();
 
 } // namespace fastrack::controller
