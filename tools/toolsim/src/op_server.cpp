@@ -6,6 +6,7 @@
 // One client at a time (a second gets 0004 error 96); a live session feeds the model's
 // watchdog, so a client that goes away leaves the tool disabled after watchdog_timeout_ms.
 // Every message received and every 0061 sent is a line of the log ("op_rx", "op_result").
+#include "listen_socket.hpp"
 #include "sim_server.hpp"
 #include "tool_model.hpp"
 
@@ -238,28 +239,18 @@ private:
         found == nullptr) {
       throw std::runtime_error("toolsim: cannot resolve " + endpoint_.text);
     }
-    const int fd = ::socket(found->ai_family, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    const int one = 1;
-    ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    if (fd == -1 || ::bind(fd, found->ai_addr, found->ai_addrlen) != 0 || ::listen(fd, 4) != 0) {
-      const std::string error = std::strerror(errno);
-      ::freeaddrinfo(found);
-      if (fd != -1) {
-        ::close(fd);
-      }
+    const ListenSocket bound =
+        listen_tcp(found->ai_addr, static_cast<socklen_t>(found->ai_addrlen), 4);
+    ::freeaddrinfo(found);
+    if (bound.fd == -1) {
       if (first) {
-        throw std::runtime_error("toolsim: listen on " + endpoint_.text + ": " + error);
+        throw std::runtime_error("toolsim: listen on " + endpoint_.text + ": " + bound.error);
       }
-      log_.write("error", ",\"what\":\"listen again on port " + port + ": " + error + "\"");
+      log_.write("error", ",\"what\":\"listen again on port " + port + ": " + bound.error + "\"");
       return;
     }
-    ::freeaddrinfo(found);
-    sockaddr_storage addr{};
-    socklen_t len = sizeof addr;
-    ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-    port_ = addr.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port)
-                                       : ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port);
-    listen_fd_ = fd;
+    port_ = bound.port;
+    listen_fd_ = bound.fd;
   }
 
   void apply_down() {

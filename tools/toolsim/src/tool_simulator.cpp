@@ -1,6 +1,7 @@
 // The simulator's server loop: one select() over the listening socket, the clients (TCP) or
 // the serial line (RTU), and a wake-up pipe; every request is answered from the model's
 // mapping under one mutex, so trigger_attempt() may come from any thread.
+#include "listen_socket.hpp"
 #include "sim_server.hpp"
 #include "tool_model.hpp"
 
@@ -59,13 +60,7 @@ public:
         throw std::runtime_error("toolsim: listen on " + endpoint_.text + ": " +
                                  modbus_strerror(errno));
       }
-      listen_len_ = sizeof listen_addr_;
-      if (::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&listen_addr_), &listen_len_) ==
-          0) {
-        port_ = listen_addr_.ss_family == AF_INET6
-                    ? ntohs(reinterpret_cast<sockaddr_in6*>(&listen_addr_)->sin6_port)
-                    : ntohs(reinterpret_cast<sockaddr_in*>(&listen_addr_)->sin_port);
-      }
+      listen_ = bound_address(listen_fd_);
     } else if (modbus_connect(ctx_.get()) == -1) {
       throw std::runtime_error("toolsim: open " + endpoint_.device + ": " + modbus_strerror(errno));
     }
@@ -178,7 +173,7 @@ public:
     model_.set_pset_offset(offset);
   }
 
-  std::uint16_t port() const override { return port_; }
+  std::uint16_t port() const override { return listen_.port; }
   const toolctl::Endpoint& endpoint() const override { return endpoint_; }
 
   bool attempt(bool ok) override {
@@ -224,15 +219,12 @@ private:
       model_.set_clients(0);
       return;
     }
-    listen_fd_ = ::socket(listen_addr_.ss_family, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    const int one = 1;
-    ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    if (::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&listen_addr_), listen_len_) != 0 ||
-        ::listen(listen_fd_, params_.max_clients) != 0) {
-      log_.write("error", ",\"what\":\"listen again on port " + std::to_string(port_) + ": " +
-                              std::strerror(errno) + "\"");
-      ::close(listen_fd_);
-      listen_fd_ = -1;
+    const ListenSocket again = listen_tcp(reinterpret_cast<const sockaddr*>(&listen_.address),
+                                          listen_.address_length, params_.max_clients);
+    listen_fd_ = again.fd;
+    if (listen_fd_ == -1) {
+      log_.write("error", ",\"what\":\"listen again on port " + std::to_string(listen_.port) +
+                              ": " + again.error + "\"");
       is_down_ = true; // try again on the next turn of the loop
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
@@ -294,9 +286,7 @@ private:
   ToolModel model_;
   toolctl::ModbusContext ctx_;
   int listen_fd_ = -1;
-  sockaddr_storage listen_addr_{};
-  socklen_t listen_len_ = 0;
-  std::uint16_t port_ = 0;
+  ListenSocket listen_; ///< where the first socket listened: the port to listen on again
   std::atomic<bool> want_down_{false};
   std::atomic<bool> want_drop_{false};
   bool is_down_ = false; ///< the server thread's view of want_down_
