@@ -236,8 +236,16 @@ void Interlock::check_link(FaultKind f, TimeNs last, TimeNs limit, TimeNs& late_
     raise(f); // never heard of: nothing to debounce
     return;
   }
+  // Lateness is judged only by the periodic check, in processing time. Any other input may
+  // be one of a backlog read after the loop was held up: it carries its own (old) arrival
+  // time while now_ has moved on with a fresher input, so it would find a link late whose
+  // samples are waiting to be read a moment later.
+  if (!periodic_check_) {
+    return;
+  }
   // First late check: a warning. The loop may have been held up with the samples already
-  // waiting to be read; a second check, later, that still finds the link late is a fault.
+  // waiting to be read; the next periodic check, at least stale_confirm_ms later, comes after
+  // that backlog, so if it still finds the link late (no fresh sample between), it is a fault.
   if (late_at == kNever) {
     late_at = now_;
     emit(EventKind::LateWarning).fault = f;
@@ -250,11 +258,11 @@ void Interlock::refresh_link_faults() {
   check_link(FaultKind::ImuStale, links_.imu, imu_stale_ns_, imu_late_at_);
   check_link(FaultKind::BalancerStale, links_.balancer, balancer_stale_ns_, balancer_late_at_);
   check_link(FaultKind::ToolLinkStale, links_.tool, tool_stale_ns_, tool_late_at_);
-  if (has(FaultKind::ModbusError) &&
+  if (has(FaultKind::ToolLinkError) &&
       links_.tool_exchanges >=
           modbus_error_exchanges_ +
               static_cast<std::uint64_t>(std::max(1, params_.config.modbus_clear_exchanges))) {
-    clear(FaultKind::ModbusError); // a run of good exchanges: the link is healthy again
+    clear(FaultKind::ToolLinkError); // a run of good exchanges: the link is healthy again
   }
 }
 
@@ -265,7 +273,7 @@ void Interlock::raise(FaultKind f) {
   faults_ |= bit(f);
   emit(EventKind::Fault).fault = f;
   switch (f) {
-  case FaultKind::ModbusError:
+  case FaultKind::ToolLinkError:
   case FaultKind::ConfigMismatch:
     // The tool controller's registers can no longer be trusted to hold the
     // due bolt's Pset: ask again and wait for a fresh readback.

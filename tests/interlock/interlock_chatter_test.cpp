@@ -96,12 +96,44 @@ TEST_F(InterlockTest, ASecondCheckTooSoonAfterTheWarningDoesNotFault) {
   arm();
   now += 60'000'000;
   keep(il.update_links(now, {imu_last, now, now}));
-  now += 2'000'000; // a tool status 2 ms later, before the loop read the serial line
+  now += 2'000'000; // a second periodic check only 2 ms later
   keep(il.update_links(now, {imu_last, now, now}));
   EXPECT_EQ(find(EventKind::Fault), nullptr);
   now += 8'000'000; // 10 ms after the warning, still nothing
   keep(il.update_links(now, {imu_last, now, now}));
   EXPECT_NE(find(EventKind::Fault), nullptr);
+}
+
+// The loop was held up 120 ms. Its watchdog finds the IMU late (a warning); then it reads
+// the backlog: a tool status timed now and later, and the IMU samples that waited, each
+// with its own old arrival time, which is more than the limit behind the status. None of
+// these may confirm the fault: only the next periodic check judges, and by then the
+// backlog has been read.
+TEST_F(InterlockTest, TheBacklogReadAfterAStallNeverConfirmsAStalenessFault) {
+  arm();
+  const TimeNs stalled_from = now;
+  now += 120'000'000;
+  keep(il.update_links(now, {imu_last, now, now}));
+  ASSERT_NE(find(EventKind::LateWarning), nullptr);
+  std::vector<Event> all;
+  for (int i = 1; i <= 12; ++i) {
+    now += 1'500'000; // the tool status of the backlog, 1.5 ms apart
+    const auto st = il.update_tool_status(status_now());
+    all.insert(all.end(), st.begin(), st.end());
+    const TimeNs arrival = stalled_from + i * kStep; // the samples that waited
+    const auto tr = il.update_track(at(idx("B1")), arrival, {arrival, arrival, now});
+    all.insert(all.end(), tr.begin(), tr.end());
+  }
+  EXPECT_TRUE(std::none_of(all.begin(), all.end(), [](const Event& e) {
+    return e.kind == EventKind::Fault;
+  })) << "a backlog sample judged against a fresher input's time";
+  EXPECT_FALSE(has_fault(FaultKind::ImuStale));
+  EXPECT_TRUE(il.command().enable);
+  imu_last = now; // the last of the backlog arrived just now
+  tick(kStep);
+  EXPECT_EQ(find(EventKind::Fault), nullptr);
+  EXPECT_EQ(count(EventKind::LateWarning), 0);
+  EXPECT_TRUE(il.command().enable);
 }
 
 TEST_F(InterlockTest, StoppedStreamFaultsWithinTwoChecksOfTheLimit) {
@@ -132,13 +164,13 @@ TEST_F(InterlockTest, ModbusTimeoutClearsItselfAfterARunOfGoodExchanges) {
   keep(il.update_links(now, with_exchanges(links(), exchanges)));
   now += kStep;
   keep(il.update_tool_error(now, 110, exchanges));
-  EXPECT_TRUE(has_fault(FaultKind::ModbusError));
+  EXPECT_TRUE(has_fault(FaultKind::ToolLinkError));
   EXPECT_FALSE(il.command().enable);
   for (int i = 0; i < 9; ++i) {
     now += kStep;
     keep(il.update_links(now, with_exchanges(links(), ++exchanges)));
   }
-  EXPECT_TRUE(has_fault(FaultKind::ModbusError)) << "9 good exchanges are not enough";
+  EXPECT_TRUE(has_fault(FaultKind::ToolLinkError)) << "9 good exchanges are not enough";
   // Another timeout in the run starts the count again.
   now += kStep;
   keep(il.update_tool_error(now, 110, exchanges));
@@ -146,11 +178,11 @@ TEST_F(InterlockTest, ModbusTimeoutClearsItselfAfterARunOfGoodExchanges) {
     now += kStep;
     keep(il.update_links(now, with_exchanges(links(), ++exchanges)));
   }
-  EXPECT_TRUE(has_fault(FaultKind::ModbusError));
+  EXPECT_TRUE(has_fault(FaultKind::ToolLinkError));
   now += kStep;
   keep(il.update_links(now, with_exchanges(links(), ++exchanges)));
   ASSERT_NE(find(EventKind::FaultCleared), nullptr);
-  EXPECT_EQ(find(EventKind::FaultCleared)->fault, FaultKind::ModbusError);
+  EXPECT_EQ(find(EventKind::FaultCleared)->fault, FaultKind::ToolLinkError);
   // The registers are read back again before the tool is enabled.
   track(at(idx("B1")));
   EXPECT_EQ(il.status().reason, DisableReason::PsetPending);

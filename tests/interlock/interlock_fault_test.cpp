@@ -51,6 +51,29 @@ TEST_F(InterlockTest, ImuRundownWhileTheControllerReportsItDisabledIsNoAlarm) {
   EXPECT_EQ(find(EventKind::Alarm)->alarm, AlarmKind::RunningDisabled);
 }
 
+// The IMU's late echo of an enabled rundown, read only 1.2 s after its result (the samples
+// waited in the serial line's buffer): its own time says 0.3 s, so it is that rundown's echo.
+// The same vibration sampled 1.5 s after the result is a bypass.
+TEST_F(InterlockTest, AnEchoReadLateIsTimedByItsSampleNotByItsReading) {
+  arm();
+  rundown(true);
+  const TimeNs result_at = now;
+  TrackState echo = away();
+  echo.fastening = true;
+  now = result_at + 1'200'000'000;
+  echo.t = result_at + 300'000'000;
+  keep(il.update_track(echo, now, links()));
+  EXPECT_EQ(find(EventKind::Alarm), nullptr) << "an echo 0.3 s after the result is no bypass";
+  echo.fastening = false;
+  keep(il.update_track(echo, now, links()));
+  now += 300'000'000;
+  echo.fastening = true;
+  echo.t = result_at + 1'500'000'000;
+  keep(il.update_track(echo, now, links()));
+  ASSERT_NE(find(EventKind::Alarm), nullptr);
+  EXPECT_EQ(find(EventKind::Alarm)->alarm, AlarmKind::Bypass);
+}
+
 TEST_F(InterlockTest, ImuRundownWithTheControllersReportStaleIsABypass) {
   // Its report is older than the tool staleness limit: it cannot vouch.
   echo_known = true;
@@ -181,20 +204,20 @@ TEST_F(InterlockTest, ToolLinkStaleFaults) {
   EXPECT_TRUE(il.command().enable);
 }
 
-TEST_F(InterlockTest, ModbusErrorNeedsASuccessfulTransactionAndAReset) {
+TEST_F(InterlockTest, ToolLinkErrorNeedsASuccessfulTransactionAndAReset) {
   arm();
   now += kStep;
   keep(il.update_tool_error(now, 110));
-  EXPECT_TRUE(has_fault(FaultKind::ModbusError));
+  EXPECT_TRUE(has_fault(FaultKind::ToolLinkError));
   EXPECT_FALSE(il.status().pset_confirmed); // the registers must be read back again
   EXPECT_NE(find(EventKind::PsetRequested), nullptr);
   command(OperatorCommand::FaultReset); // no transaction since: stays
-  EXPECT_TRUE(has_fault(FaultKind::ModbusError));
+  EXPECT_TRUE(has_fault(FaultKind::ToolLinkError));
   track(at(idx("B1"))); // status poll succeeds
-  EXPECT_TRUE(has_fault(FaultKind::ModbusError));
+  EXPECT_TRUE(has_fault(FaultKind::ToolLinkError));
   EXPECT_FALSE(il.command().enable);
   command(OperatorCommand::FaultReset);
-  EXPECT_FALSE(has_fault(FaultKind::ModbusError));
+  EXPECT_FALSE(has_fault(FaultKind::ToolLinkError));
   track(at(idx("B1")));
   EXPECT_EQ(il.status().reason, DisableReason::PsetPending);
   readback();

@@ -13,7 +13,7 @@
 //
 // A rundown (RUNNING seen while enabled) keeps the tool enabled until its
 // result, whatever the tip does. Faults during a rundown:
-//   - Modbus error, tool link stale, tool FAULT bit, Pset mismatch: end it at
+//   - tool link error, tool link stale, tool FAULT bit, Pset mismatch: end it at
 //     once (we cannot see or trust the tool controller any more);
 //   - IMU/balancer stale, tracker invalid or diverged: do not cut it. The
 //     position was verified when it started, and cutting a started rundown
@@ -22,16 +22,19 @@
 // Fault recovery:
 //   - clear by themselves when the condition clears: ImuStale, BalancerStale,
 //     ToolLinkStale, TrackerInvalid, HeadingUnobserved, TrackerDiverged;
-//   - ModbusError (a timeout, a lost link) clears by itself after
+//   - ToolLinkError (a timeout, a lost link) clears by itself after
 //     modbus_clear_exchanges good exchanges since the last error, or with a reset after
 //     one good exchange;
 //   - need the condition cleared and then FaultReset: ToolFault (FAULT bit off),
 //     ConfigMismatch and ResultMissing (cleared by the reset itself).
-//   A Modbus error or a Pset mismatch also drops the Pset confirmation: the
+//   A tool link error or a Pset mismatch also drops the Pset confirmation: the
 //   tool is enabled again only after a fresh readback of the due bolt.
-// Staleness is debounced: a link older than its limit at one check is a LateWarning
-// (the loop may just not have read what has arrived); the fault needs a second check,
-// at least stale_confirm_ms later, that still finds it late.
+// Staleness is debounced and judged in processing time: only the periodic check
+// (update_links, the watchdog timer) finds a link late. Late at one check is a LateWarning
+// (the loop may just not have read what has arrived); the fault needs a later periodic
+// check, at least stale_confirm_ms after the warning, that still finds it late with no
+// fresh sample between. Other updates only clear (a fresh sample); one late arrival, or a
+// backlog read after a stall, never raises a staleness fault.
 // Visits and hysteresis: Blocked is emitted once per visit at a bolt that is not
 // due; the bolt whose result (OK or NOK) just came does not count as visited anew
 // until the tip has been away from it for departure_ms (the estimate swings out and
@@ -119,13 +122,15 @@ public:
 
   /// One tracker output; `links` are the links' last-sample times at `now`.
   std::span<const Event> update_track(const TrackState& track, TimeNs now, const LinkTimes& links);
-  /// Periodic check (the watchdog timer): staleness and result timeout even when no sample comes.
+  /// Periodic check (the watchdog timer), `now` in processing time: staleness (the only update
+  /// that raises it) and result timeout even when no sample comes.
   std::span<const Event> update_links(TimeNs now, const LinkTimes& links);
   /// Tool-controller inputs; each also counts as a successful transaction at its time.
   std::span<const Event> update_tool_status(const ToolStatus& status);
   std::span<const Event> update_pset_readback(const PsetReadback& readback);
   std::span<const Event> update_tool_result(const ToolResult& result);
-  /// A failed Modbus transaction (timeout, exception, connection lost).
+  /// A failed exchange with the tool controller (Modbus or Open Protocol: timeout,
+  /// exception, connection lost): a ToolLinkError.
   /// `good_exchanges`: the driver's good-exchange count at the error (0: the last known).
   std::span<const Event> update_tool_error(TimeNs t, int code, std::uint64_t good_exchanges = 0);
   std::span<const Event> update_command(OperatorCommand command, TimeNs t);
@@ -200,7 +205,8 @@ private:
   TimeNs imu_late_at_ = kNever; ///< first check that found the link late (warning)
   TimeNs balancer_late_at_ = kNever;
   TimeNs tool_late_at_ = kNever;
-  TimeNs outside_since_ = kNever;            ///< enabled, tip outside the shape proper since
+  bool periodic_check_ = false;   ///< inside update_links: the only update that judges lateness
+  TimeNs outside_since_ = kNever; ///< enabled, tip outside the shape proper since
   std::uint64_t modbus_error_exchanges_ = 0; ///< LinkTimes::tool_exchanges at the error
   bool left_holder_ = false;                 ///< the tool was lifted (or enabled) during this cycle
   bool anchor_pending_ = false; ///< resumed: waiting for the holder or the last done bolt
