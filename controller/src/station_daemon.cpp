@@ -176,9 +176,14 @@ void StationDaemon::start() {
       cycle_id_ = open->cycle.id;
       tracker_->reset(fusion::TrackerInit{}); // restarted mid-cycle: not in the holder (H1)
       const std::vector<int> ok = open->ok_positions();
+      const std::vector<int> skipped = open->skipped_positions();
       log_line("resuming cycle " + std::to_string(open->cycle.id) + " with " +
-               std::to_string(ok.size()) + " bolt(s) already OK");
-      handle(interlock_.resume_cycle(now, ok));
+               std::to_string(ok.size()) + " bolt(s) already OK and " +
+               std::to_string(skipped.size()) + " skipped");
+      for (const auto& e : open->skipped) {
+        log_line("still skipped: " + e.message); // the journal's words, with who
+      }
+      handle(interlock_.resume_cycle(now, ok, skipped));
       // The interlock waits for the re-anchor (AnchorNeeded above says how); the log says
       // it in the operator's words too.
       log_line(station_.tool.holder

@@ -379,17 +379,22 @@ void Interlock::end_rundown() {
   running_fell_at_ = kNever;
 }
 
-std::span<const Event> Interlock::resume_cycle(TimeNs t, std::span<const int> ok_positions) {
+std::span<const Event> Interlock::resume_cycle(TimeNs t, std::span<const int> ok_positions,
+                                               std::span<const int> skipped_positions) {
   begin(t);
   end_cycle(CycleSource::Resume);
   if (!sequence_.empty()) {
     cycle_active_ = true;
     std::fill(done_.begin(), done_.end(), std::uint8_t{0});
-    for (int p : ok_positions) {
-      if (p >= 0 && static_cast<std::size_t>(p) < done_.size()) {
-        done_[static_cast<std::size_t>(p)] = 1;
+    const auto mark = [this](std::span<const int> positions, std::uint8_t state) {
+      for (int p : positions) {
+        if (p >= 0 && static_cast<std::size_t>(p) < done_.size()) {
+          done_[static_cast<std::size_t>(p)] = state;
+        }
       }
-    }
+    };
+    mark(skipped_positions, kSkipped);
+    mark(ok_positions, kOk); // a bolt both skipped and OK was fastened after all
     armed_position_ = -1;
     result_hold_ = false;
     nok_hold_ = false;
@@ -397,8 +402,9 @@ std::span<const Event> Interlock::resume_cycle(TimeNs t, std::span<const int> ok
     left_holder_ = false;
     last_done_bolt_ = kNoBolt;
     for (std::size_t i = 0; i < done_.size(); ++i) {
-      if (done_[i] != 0) {
-        last_done_bolt_ = sequence_[i]; // the journal keeps the sequence order
+      if (done_[i] == kOk) {
+        last_done_bolt_ = sequence_[i]; // the journal keeps the sequence order; the tool
+                                        // was not necessarily at a skipped one
       }
     }
     position_ = 0; // for the CycleStarted event; advance() finds the first not OK

@@ -1,5 +1,5 @@
 // The interlock's decisions as journal rows, and recovery: the open cycle in
-// the journal puts a fresh interlock back at the first bolt not OK.
+// the journal puts a fresh interlock back at the first bolt neither OK nor skipped.
 #include "journal_fixture.hpp"
 
 #include <fastrack/interlock/interlock.hpp>
@@ -152,6 +152,41 @@ TEST_F(JournalTest, RestartResumesTheInterlockAtTheFirstBoltNotOk) {
   ASSERT_TRUE(c.has_value());
   EXPECT_EQ(c->state, CycleState::Complete);
   EXPECT_FALSE(j.open_cycle().has_value());
+}
+
+TEST_F(JournalTest, RestartKeepsASkippedBoltSkipped) {
+  const auto path = dir / "journal.db";
+  std::int64_t cycle = 0;
+  {
+    Journal j(path);
+    Station st(j);
+    st.t += 10'000'000;
+    st.record(st.il.update_command(interlock::OperatorCommand::CycleStart, st.t));
+    st.fasten(true);
+    st.t += 10'000'000;
+    st.record(st.il.update_command(interlock::OperatorCommand::SkipBolt, st.t)); // B
+    ASSERT_EQ(st.il.status().sequence_index, 2);
+    cycle = *st.cycle;
+  } // stationd stops here, mid-cycle, with C due
+
+  Journal j(path);
+  const auto open = j.open_cycle();
+  ASSERT_TRUE(open.has_value());
+  EXPECT_EQ(open->resume_position(), 2);
+  Station st(j);
+  st.cycle = open->cycle.id;
+  const auto ok = open->ok_positions();
+  const auto skipped = open->skipped_positions();
+  st.record(st.il.resume_cycle(st.t, ok, skipped));
+  EXPECT_EQ(st.il.status().sequence_index, 2); // C due, not B again
+  EXPECT_EQ(st.il.done()[1], interlock::Interlock::kSkipped);
+  EXPECT_EQ(st.il.done()[0], interlock::Interlock::kOk);
+  st.record(st.il.anchor_at_bolt(st.t, 0)); // re-anchored at A, the last bolt done OK
+  EXPECT_EQ(st.il.command().pset, 9);       // C's
+  st.fasten(true);
+  const auto c = j.cycle(cycle);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->state, CycleState::Complete);
 }
 
 } // namespace

@@ -187,6 +187,25 @@ TEST_F(JournalTest, OpenCycleIsTheLastUnfinishedWithItsOkBolts) {
   EXPECT_FALSE(j.open_cycle().has_value());
 }
 
+TEST_F(JournalTest, OpenCycleKnowsTheSkippedBoltsAndWho) {
+  Journal j(dir / "journal.db");
+  const auto open = j.start_cycle("st", {"B1", "B2", "B3", "B4"}, 3);
+  j.record_fastening(make_fastening(open, 0, true));
+  j.record_event({open, 4, "BoltSkipped", "", "B2", "BoltSkipped: B2 left unfastened (by sup)"});
+  j.record_event({open, 5, "Blocked", "B2", "B3", "Blocked"}); // not a skip
+  auto oc = j.open_cycle();
+  ASSERT_TRUE(oc.has_value());
+  ASSERT_EQ(oc->skipped.size(), 1U);
+  EXPECT_EQ(oc->skipped[0].message, "BoltSkipped: B2 left unfastened (by sup)");
+  EXPECT_EQ(oc->skipped_positions(), std::vector<int>{1});
+  EXPECT_EQ(oc->resume_position(), 2); // neither OK nor skipped
+  j.record_event({open, 6, "BoltSkipped", "", "B3", "BoltSkipped: B3"});
+  j.record_fastening(make_fastening(open, 3, true));
+  EXPECT_EQ(j.open_cycle()->resume_position(), 4); // every bolt OK or skipped
+  j.end_cycle(open, 7, CycleState::Aborted);
+  EXPECT_FALSE(j.open_cycle().has_value());
+}
+
 TEST_F(JournalTest, EndingACycleTwiceIsAnError) {
   Journal j(dir / "journal.db");
   const auto id = j.start_cycle("st", {"B1"}, 1);

@@ -20,8 +20,23 @@ std::vector<int> OpenCycle::ok_positions() const {
   return p;
 }
 
+std::vector<int> OpenCycle::skipped_positions() const {
+  // The events table names the bolt, not its position; a bolt id appears once in a
+  // sequence (the station file rejects a repeat).
+  std::vector<int> p;
+  for (const auto& e : skipped) {
+    const auto at = std::find(cycle.sequence.begin(), cycle.sequence.end(), e.bolt_due);
+    if (at != cycle.sequence.end()) {
+      p.push_back(static_cast<int>(at - cycle.sequence.begin()));
+    }
+  }
+  return p;
+}
+
 int OpenCycle::resume_position() const {
-  const auto positions = ok_positions();
+  std::vector<int> positions = ok_positions();
+  const std::vector<int> skips = skipped_positions();
+  positions.insert(positions.end(), skips.begin(), skips.end());
   const int n = static_cast<int>(cycle.sequence.size());
   for (int i = 0; i < n; ++i) {
     if (std::find(positions.begin(), positions.end(), i) == positions.end()) {
@@ -54,6 +69,11 @@ std::optional<OpenCycle> Journal::open_cycle() const {
   for (auto& f : fastenings(id)) {
     if (f.ok) {
       open.ok.push_back(std::move(f));
+    }
+  }
+  for (auto& e : events(id)) {
+    if (e.kind == "BoltSkipped") {
+      open.skipped.push_back(std::move(e));
     }
   }
   return open;

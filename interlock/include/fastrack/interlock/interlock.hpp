@@ -135,10 +135,11 @@ public:
   std::span<const Event> anchor_at_bolt(TimeNs t, BoltIndex bolt);
   /// A configuration error reported by the driver (Pset read-back wrong, map error).
   std::span<const Event> update_config_error(TimeNs t);
-  /// Starts a cycle with the sequence positions in `ok_positions` already OK
-  /// (journal recovery); the due bolt is the first position not OK. Ends an
-  /// active cycle first. Positions outside the sequence are ignored.
-  std::span<const Event> resume_cycle(TimeNs t, std::span<const int> ok_positions);
+  /// Starts a cycle with the sequence positions in `ok_positions` already OK and those in
+  /// `skipped_positions` skipped (journal recovery); the due bolt is the first position
+  /// neither. Ends an active cycle first. Positions outside the sequence are ignored.
+  std::span<const Event> resume_cycle(TimeNs t, std::span<const int> ok_positions,
+                                      std::span<const int> skipped_positions = {});
 
   const ToolCommand& command() const { return command_; }
   InterlockStatus status() const;

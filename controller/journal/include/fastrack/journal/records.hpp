@@ -55,15 +55,21 @@ struct EventRecord {
   bool operator==(const EventRecord&) const = default;
 };
 
-/// The last cycle that was started and never ended, with its OK fastenings.
+/// The last cycle that was started and never ended, with its OK fastenings and the
+/// bolts a supervisor skipped.
 struct OpenCycle {
   CycleRecord cycle;
   std::vector<FasteningRecord> ok; ///< the OK results, in the order recorded
+  /// The cycle's BoltSkipped events, in the order recorded (bolt_due is the bolt skipped,
+  /// the message says by whom).
+  std::vector<EventRecord> skipped;
 
   /// Sequence positions with an OK result (for Interlock::resume_cycle).
   std::vector<int> ok_positions() const;
-  /// The first position of the sequence without an OK result
-  /// (== sequence size when every bolt is OK).
+  /// Sequence positions skipped (for Interlock::resume_cycle).
+  std::vector<int> skipped_positions() const;
+  /// The first position of the sequence neither OK nor skipped
+  /// (== sequence size when every bolt is done).
   int resume_position() const;
 };
 
