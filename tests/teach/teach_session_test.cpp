@@ -82,9 +82,12 @@ TEST(TeachSession, TwelveBoltsWithinFourMillimetresAndTwoDegrees) {
     const double deg =
         std::acos(std::clamp(vec(t.axis).normalized().dot(vec(r.axis).normalized()), -1.0, 1.0)) *
         180.0 / std::numbers::pi;
-    // Issue 14 asks for 3 mm; measured on seed 1: 1.3..3.8 mm, the first four bolts
-    // visited above 3 mm (the tracker without any known bolt still converging). Asserted
-    // here is what holds, 4 mm; the 3 mm bound is NOT met yet.
+    // Issue 14 asks for 3 mm; measured on seed 1: 1.7..3.2 mm (seeds 2..5: up to 1.2,
+    // 2.9, 2.7, 4.2 mm). The error is the tracker's orientation at the holds (the same
+    // within each hold, 0.5..1.3° of heading and up to 0.9° of tilt at the 165 mm tip
+    // offset): a step in the heading on the first transit and, on seed 5, a heading drift
+    // of the gyro bias' walk after the initial rest. Asserted here is what holds on this
+    // seed, 4 mm; the 3 mm bound is NOT met yet.
     EXPECT_LT(mm, 4.0) << t.id;
     EXPECT_LT(deg, 2.0) << t.id;
     EXPECT_EQ(t.torque_nm, r.torque_nm) << t.id; // kept from the station's bolt
