@@ -1,28 +1,17 @@
+// Each key and value is serialised by nlohmann-json (escaping, shortest round-trip
+// doubles); the object itself is appended field by field, in the order written.
 #include <fastrack/plant/json_object.hpp>
 
-#include <charconv>
 #include <cmath>
-#include <cstdio>
+#include <nlohmann/json.hpp>
 
 namespace fastrack::plant::detail {
 
 namespace {
 
-void append_quoted(std::string& out, std::string_view s) {
-  out += '"';
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  out += '"';
+std::string dumped(const nlohmann::json& value) {
+  // Bytes that are not UTF-8 (a part id from a scanner) become U+FFFD, not an exception.
+  return value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 } // namespace
@@ -31,13 +20,13 @@ void JsonObject::key(std::string_view k) {
   if (out_.size() > 1) {
     out_ += ',';
   }
-  append_quoted(out_, k);
+  out_ += dumped(std::string(k));
   out_ += ':';
 }
 
 JsonObject& JsonObject::text(std::string_view k, std::string_view value) {
   key(k);
-  append_quoted(out_, value);
+  out_ += dumped(std::string(value));
   return *this;
 }
 
@@ -47,7 +36,7 @@ JsonObject& JsonObject::text_or_null(std::string_view k, const std::optional<std
 
 JsonObject& JsonObject::integer(std::string_view k, std::int64_t value) {
   key(k);
-  out_ += std::to_string(value);
+  out_ += dumped(value);
   return *this;
 }
 
@@ -61,37 +50,25 @@ JsonObject& JsonObject::real(std::string_view k, double value) {
     return null(k); // JSON has no NaN or infinity
   }
   key(k);
-  char buf[32];
-  const auto result = std::to_chars(buf, buf + sizeof buf, value); // shortest round trip
-  out_.append(buf, result.ptr);
+  out_ += dumped(value);
   return *this;
 }
 
 JsonObject& JsonObject::fixed(std::string_view k, std::int64_t value, int decimals) {
-  key(k);
-  std::int64_t scale = 1;
-  for (int i = 0; i < decimals; ++i) {
-    scale *= 10;
-  }
-  const std::int64_t magnitude = value < 0 ? -value : value;
-  std::string frac = std::to_string(magnitude % scale);
-  frac.insert(0, static_cast<std::size_t>(decimals) - frac.size(), '0');
-  out_ += (value < 0 ? "-" : "") + std::to_string(magnitude / scale);
-  if (decimals > 0) {
-    out_ += "." + frac;
-  }
-  return *this;
+  // value / 10^decimals as the nearest double; its shortest round-trip text is the exact
+  // decimal (1234 at 2 decimals: 12.34), trailing zeros left out.
+  return real(k, static_cast<double>(value) / std::pow(10.0, decimals));
 }
 
 JsonObject& JsonObject::flag(std::string_view k, bool value) {
   key(k);
-  out_ += value ? "true" : "false";
+  out_ += dumped(value);
   return *this;
 }
 
 JsonObject& JsonObject::null(std::string_view k) {
   key(k);
-  out_ += "null";
+  out_ += dumped(nullptr);
   return *this;
 }
 

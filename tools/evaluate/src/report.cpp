@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace fastrack::evaluate {
@@ -15,29 +16,14 @@ std::string fixed(double v, int decimals) {
   return buf;
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
-      out += buf;
-    } else {
-      out += c;
-    }
+/// v rounded to `decimals` (the JSON's figures carry no more than the text's); not a
+/// number as 0, as `fixed` prints it.
+double rounded(double v, int decimals) {
+  if (!std::isfinite(v)) {
+    return 0.0;
   }
-  return out + "\"";
-}
-
-std::string json_list(const std::vector<std::string>& items) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    out += (i ? "," : "") + json_string(items[i]);
-  }
-  return out + "]";
+  const double scale = std::pow(10.0, decimals);
+  return std::round(v * scale) / scale;
 }
 
 std::string joined(const std::vector<std::string>& items) {
@@ -99,47 +85,57 @@ void write_text(const EvaluationReport& r, std::ostream& out) {
 }
 
 void write_json(const EvaluationReport& r, std::ostream& out) {
-  out << "{\"session\":" << json_string(r.session.string())
-      << ",\"tracker\":" << json_string(r.tracker) << ",\"particles\":" << r.particles
-      << ",\"init\":" << json_string(r.init) << ",\"scored\":" << (r.scored ? "true" : "false")
-      << ",\"samples\":" << r.samples << ",\"positions\":" << r.positions
-      << ",\"ns_per_sample\":" << fixed(r.ns_per_sample, 1)
-      << ",\"invalid_samples\":" << r.invalid_samples << ",\"tool_events\":" << r.tool_events;
+  nlohmann::ordered_json j;
+  j["session"] = r.session.string();
+  j["tracker"] = r.tracker;
+  j["particles"] = r.particles;
+  j["init"] = r.init;
+  j["scored"] = r.scored;
+  j["samples"] = r.samples;
+  j["positions"] = r.positions;
+  j["ns_per_sample"] = rounded(r.ns_per_sample, 1);
+  j["invalid_samples"] = r.invalid_samples;
+  j["tool_events"] = r.tool_events;
   if (r.scored) {
-    out << ",\"scored_rule\":" << json_string(r.scored_rule)
-        << ",\"scored_samples\":" << r.scored_samples
-        << ",\"orientation_rmse_deg\":" << fixed(r.total.rmse_deg, 4)
-        << ",\"orientation_max_deg\":" << fixed(r.total.max_deg, 4)
-        << ",\"heading_rmse_deg\":" << fixed(r.heading.rmse_deg, 4)
-        << ",\"heading_max_deg\":" << fixed(r.heading.max_deg, 4)
-        << ",\"inclination_rmse_deg\":" << fixed(r.inclination.rmse_deg, 4)
-        << ",\"inclination_max_deg\":" << fixed(r.inclination.max_deg, 4)
-        << ",\"orientation_rmse_after_10s_deg\":" << fixed(r.total_after_settle.rmse_deg, 4)
-        << ",\"tip_rmse_mm\":" << fixed(r.tip_rmse_mm, 2) << ",\"tip_at_bolts\":[";
-    for (std::size_t i = 0; i < r.tip_at_bolts.size(); ++i) {
-      const auto& c = r.tip_at_bolts[i];
-      out << (i ? "," : "") << "{\"bolt\":" << json_string(c.bolt) << ",\"t\":" << fixed(c.t, 4)
-          << ",\"err_mm\":" << fixed(c.error_total_mm, 2) << ",\"err_xyz_mm\":["
-          << fixed(c.error_mm.x(), 2) << "," << fixed(c.error_mm.y(), 2) << ","
-          << fixed(c.error_mm.z(), 2) << "]}";
+    j["scored_rule"] = r.scored_rule;
+    j["scored_samples"] = r.scored_samples;
+    j["orientation_rmse_deg"] = rounded(r.total.rmse_deg, 4);
+    j["orientation_max_deg"] = rounded(r.total.max_deg, 4);
+    j["heading_rmse_deg"] = rounded(r.heading.rmse_deg, 4);
+    j["heading_max_deg"] = rounded(r.heading.max_deg, 4);
+    j["inclination_rmse_deg"] = rounded(r.inclination.rmse_deg, 4);
+    j["inclination_max_deg"] = rounded(r.inclination.max_deg, 4);
+    j["orientation_rmse_after_10s_deg"] = rounded(r.total_after_settle.rmse_deg, 4);
+    j["tip_rmse_mm"] = rounded(r.tip_rmse_mm, 2);
+    auto& contacts = j["tip_at_bolts"] = nlohmann::ordered_json::array();
+    for (const auto& c : r.tip_at_bolts) {
+      contacts.push_back(
+          {{"bolt", c.bolt},
+           {"t", rounded(c.t, 4)},
+           {"err_mm", rounded(c.error_total_mm, 2)},
+           {"err_xyz_mm",
+            {rounded(c.error_mm.x(), 2), rounded(c.error_mm.y(), 2), rounded(c.error_mm.z(), 2)}}});
     }
-    out << "],\"sequence_truth\":" << json_list(r.sequence_truth)
-        << ",\"sequence_identified\":" << json_list(r.sequence_identified)
-        << ",\"sequence_correct\":" << (r.sequence_correct ? "true" : "false")
-        << ",\"extra_fastenings\":" << r.extra_fastenings << ",\"attempts\":[";
-    for (std::size_t i = 0; i < r.attempts.size(); ++i) {
-      const auto& a = r.attempts[i];
-      out << (i ? "," : "") << "{\"attempt\":" << a.attempt << ",\"bolt\":" << json_string(a.bolt)
-          << ",\"t\":" << fixed(a.t, 4) << ",\"tip_at_bolt\":" << (a.tip_at_bolt ? "true" : "false")
-          << ",\"unambiguous\":" << (a.unambiguous ? "true" : "false")
-          << ",\"track_valid\":" << (a.track_valid ? "true" : "false")
-          << ",\"err_mm\":" << fixed(a.error_mm, 2) << "}";
+    j["sequence_truth"] = r.sequence_truth;
+    j["sequence_identified"] = r.sequence_identified;
+    j["sequence_correct"] = r.sequence_correct;
+    j["extra_fastenings"] = r.extra_fastenings;
+    auto& attempts = j["attempts"] = nlohmann::ordered_json::array();
+    for (const auto& a : r.attempts) {
+      attempts.push_back({{"attempt", a.attempt},
+                          {"bolt", a.bolt},
+                          {"t", rounded(a.t, 4)},
+                          {"tip_at_bolt", a.tip_at_bolt},
+                          {"unambiguous", a.unambiguous},
+                          {"track_valid", a.track_valid},
+                          {"err_mm", rounded(a.error_mm, 2)}});
     }
-    out << "],\"valid_wrong_samples\":" << r.valid_wrong_samples;
+    j["valid_wrong_samples"] = r.valid_wrong_samples;
   } else {
-    out << ",\"sequence_identified\":" << json_list(r.sequence_identified);
+    j["sequence_identified"] = r.sequence_identified;
   }
-  out << "}\n";
+  // A path or name that is not UTF-8 becomes U+FFFD rather than an exception.
+  out << j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
 }
 
 } // namespace fastrack::evaluate

@@ -48,11 +48,21 @@ std::optional<std::string> optional_text(sqlite3_stmt* s, int col) {
                                                     : std::optional<std::string>(text(s, col));
 }
 
+/// value / 10^decimals with exactly `decimals` digits (1234 at 2: "12.34", 2500: "25.00"),
+/// the way the journal stores it.
 std::string decimal(std::int64_t value, int decimals) {
-  plant::detail::JsonObject o;
-  o.fixed("v", value, decimals);
-  const std::string s = o.str(); // {"v":12.34}
-  return s.substr(5, s.size() - 6);
+  std::int64_t scale = 1;
+  for (int i = 0; i < decimals; ++i) {
+    scale *= 10;
+  }
+  const std::int64_t magnitude = value < 0 ? -value : value;
+  std::string out = (value < 0 ? "-" : "") + std::to_string(magnitude / scale);
+  if (decimals > 0) {
+    std::string frac = std::to_string(magnitude % scale);
+    frac.insert(0, static_cast<std::size_t>(decimals) - frac.size(), '0');
+    out += "." + frac;
+  }
+  return out;
 }
 
 std::string shortest(double v) {
