@@ -7,8 +7,11 @@
 // alarm, a wrong PIN is refused (and the right one lets a supervisor skip a bolt, which
 // the journal records with who), a scanned part id reaches the journal, a foreign Origin
 // and a wrong session token are refused, and the page reconnects by itself after a
-// restart of stationd. Screenshots of each step go to $HMI_ARTIFACTS. It prints the
-// update rate every page saw (a figure, not an assertion).
+// restart of stationd. The restarted stationd runs the station in image mode ([hmi]
+// image, [[bolt]] image_xy: tests/hmi/part/thesis_testbed_plate.svg): its markers sit
+// at their pixels on the picture, and the cycle it resumes from the journal still has
+// the bolt a supervisor skipped before the restart skipped (with who, in its log). Screenshots of each step go to $HMI_ARTIFACTS. It
+// prints the update rate every page saw (a figure, not an assertion).
 //
 // env: FASTRACK_BIN, STATIOND_BIN, HMI_WEB, HMI_ARTIFACTS, HMI_SCENARIO
 "use strict";
@@ -34,6 +37,10 @@ const ARTIFACTS = env("HMI_ARTIFACTS");
 const SCENARIO = env("HMI_SCENARIO");
 const PIN = "4711";
 const PAGES = 10;
+const PLATE = path.join(__dirname, "part", "thesis_testbed_plate.svg");
+const PLATE_SIZE = [650, 320];
+// The picture's pixel of a point on the plate (the formula in the SVG's comment).
+const plateXy = (x, y) => [Math.round((x + 0.5) * 1000), Math.round((-0.18 - y) * 1000)];
 
 const dir = fs.mkdtempSync(path.join(os.tmpdir(), "fastrack-hmi-"));
 const children = [];
@@ -120,6 +127,37 @@ async function view(page) {
   });
 }
 
+// Adds image_xy to every [[bolt]] of a station file as the config writer wrote it.
+function withImageXy(text) {
+  return text.split("[[bolt]]").map((block, i) => {
+    if (i === 0) return block;
+    const p = block.match(/\nposition = \[([-0-9.e]+), ([-0-9.e]+), [-0-9.e]+\]/);
+    assert.ok(p, `a [[bolt]] without a position: ${block}`);
+    const [u, v] = plateXy(Number(p[1]), Number(p[2]));
+    return block.replace(/\n(id = "[^"]+")\n/, `\n$1\nimage_xy = [${u}, ${v}]\n`);
+  }).join("[[bolt]]");
+}
+
+// Where each marker sits on the part picture, in the picture's pixels (from the screen
+// boxes of the picture and of each marker's body).
+async function imageMarkers(page) {
+  return page.evaluate(([w, h]) => {
+    const img = document.querySelector("#views svg image");
+    if (!img) return null;
+    const box = img.getBoundingClientRect();
+    const out = {};
+    for (const m of document.querySelectorAll("#views .marker")) {
+      const b = m.querySelector("circle.body").getBoundingClientRect();
+      out[m.dataset.bolt] = {
+        xy: [(b.x + b.width / 2 - box.x) * w / box.width, (b.y + b.height / 2 - box.y) * h / box.height],
+        state: m.dataset.state, text: m.querySelector("text.state").textContent,
+        label: m.querySelector("text.label").textContent,
+      };
+    }
+    return { href: img.getAttribute("href"), markers: out };
+  }, PLATE_SIZE);
+}
+
 async function expectDue(page, bolt) {
   const v = await until(`due marker at ${bolt}`, async () => {
     const v = await view(page);
@@ -150,8 +188,13 @@ async function main() {
   const port = await freePort();
   const toolPort = await freePort();
   const station = path.join(dir, "station-hmi.toml");
-  fs.writeFileSync(station, fs.readFileSync(path.join(dir, "session", "station.toml"), "utf8") +
-    `\n[hmi]\nlisten = "127.0.0.1:${port}"\nsupervisor_pin_hash = "${hash}"\n`);
+  const sessionStation = fs.readFileSync(path.join(dir, "session", "station.toml"), "utf8");
+  const hmiSection = `\n[hmi]\nlisten = "127.0.0.1:${port}"\nsupervisor_pin_hash = "${hash}"\n`;
+  fs.writeFileSync(station, sessionStation + hmiSection);
+  // The same station in image mode, for the restart: the plate's picture beside it.
+  fs.copyFileSync(PLATE, path.join(dir, "plate.svg"));
+  const imageStation = path.join(dir, "station-image.toml");
+  fs.writeFileSync(imageStation, withImageXy(sessionStation) + hmiSection + `image = "plate.svg"\n`);
 
   // The browser first (it takes seconds on a loaded machine), then the stack, the way
   // tests/e2e starts it.
@@ -316,8 +359,22 @@ async function main() {
     assert.equal(v.markers.B6.state, "skipped");
     await shot(page, "09-b6-skipped");
 
-    // Teach-in from the page (supervisor): the tool rests in the air during the idle, so
+    // 6. Update rate seen by each of the 10 pages so far (a figure for the report).
+    const rates = [];
+    const own = await page.evaluate(() => window.hmi.stats);
+    for (const s of [own, ...watchers]) {
+      rates.push((s.states - 1) / ((s.last - s.first) / 1000));
+    }
+    for (const w of watchers) w.ws.close();
+    supervisor.ws.close();
+    log(`supervisor screen: ${supervisor.resets} fault reset(s)`);
+    rates.sort((a, b) => a - b);
+    log(`page update rate with ${PAGES} pages: min ${rates[0].toFixed(1)} Hz, median ` +
+      `${rates[Math.floor(rates.length / 2)].toFixed(1)} Hz, max ${rates[rates.length - 1].toFixed(1)} Hz`);
+
+    // 7. Teach-in from the page (supervisor): the tool rests in the air during the idle, so
     // a still window is recorded for the first bolt to teach; saving writes a new file.
+    // Teaching ends the cycle (the tool stays off).
     await page.click("#teach-start");
     await until("a taught bolt", () => page.evaluate(() =>
       document.querySelectorAll("#teach-list li").length > 0), 15000);
@@ -331,7 +388,50 @@ async function main() {
     await shot(page, "10-teach-in");
     await page.click("#teach-stop");
 
-    // 6. The WebSocket refuses a foreign Origin and a command without the page's token.
+    // A new cycle from the page, and the supervisor skips its first bolt.
+    await page.click("#start-button");
+    await expectDue(page, "B1");
+    await page.click("#skip-button");
+    v = await expectDue(page, "B4");
+    assert.equal(v.markers.B1.state, "skipped");
+
+    // 8. stationd restarts mid-cycle, now with the part picture: the page says so and
+    // reconnects by itself, draws the picture with every marker at its image_xy, and the
+    // resumed cycle (from the journal) still has B1 skipped and B4 due.
+    const exit = await stop(stationd);
+    assert.equal(exit.code, 0);
+    await until("the page noticing", async () => /reconnecting/.test((await view(page)).conn), 10000);
+    await shot(page, "11-stationd-down");
+    stationd = startStationd(imageStation, port, toolPort, 2);
+    await until("the page reconnected", async () => {
+      const v = await view(page);
+      return v.conn === "connected" && v.connects >= 2;
+    }, 30000);
+    await until("a state from the new stationd", () => page.evaluate(() => window.hmi.state.uptime_s < 30 && window.hmi.state.seq > 2), 10000);
+    const pictured = await until("the part picture", () => imageMarkers(page), 10000);
+    assert.equal(pictured.href, "/part-image");
+    assert.equal(await page.evaluate(() => document.querySelectorAll("#views .view").length), 1,
+      "image mode: the picture instead of the top and side views");
+    const expected = { B1: "SKIPPED", B4: "DUE" };
+    v = await expectDue(page, "B4");
+    const markers = (await imageMarkers(page)).markers;
+    for (const b of ["B1", "B2", "B3", "B4", "B5", "B6", "B7", "B8"]) {
+      const m = markers[b];
+      assert.ok(m, `a marker for ${b} on the picture`);
+      assert.equal(m.label, b);
+      const line = sessionStation.split("[[bolt]]").find((t) => t.includes(`id = "${b}"`));
+      const p = line.match(/\nposition = \[([-0-9.e]+), ([-0-9.e]+),/);
+      const want = plateXy(Number(p[1]), Number(p[2]));
+      assert.ok(Math.hypot(m.xy[0] - want[0], m.xy[1] - want[1]) < 1.5,
+        `${b} at (${m.xy.map((c) => c.toFixed(1))}) px on the picture, its image_xy is (${want})`);
+      assert.equal(m.text, expected[b] || "", `${b} says ${expected[b] || "nothing (pending)"}`);
+    }
+    assert.equal(v.markers.B1.state, "skipped");
+    assert.match(fs.readFileSync(path.join(dir, "stationd2.out"), "utf8"),
+      /still skipped: .*B1 .*left unfastened \(by Ana\)/);
+    await shot(page, "12-restarted-image-mode");
+
+    // 9. The WebSocket refuses a foreign Origin and a command without the page's token.
     const foreign = await new Promise((resolve) => {
       const ws = new WebSocket(`ws://127.0.0.1:${port}/ws`, { origin: "http://evil.example" });
       ws.on("unexpected-response", (_req, res) => resolve(res.statusCode));
@@ -350,32 +450,6 @@ async function main() {
     });
     assert.equal(tokenReply.ok, false);
     assert.match(tokenReply.error, /session token/);
-
-    // 7. Update rate seen by each of the 10 pages so far (a figure for the report).
-    const rates = [];
-    const own = await page.evaluate(() => window.hmi.stats);
-    for (const s of [own, ...watchers]) {
-      rates.push((s.states - 1) / ((s.last - s.first) / 1000));
-    }
-    for (const w of watchers) w.ws.close();
-    supervisor.ws.close();
-    log(`supervisor screen: ${supervisor.resets} fault reset(s)`);
-    rates.sort((a, b) => a - b);
-    log(`page update rate with ${PAGES} pages: min ${rates[0].toFixed(1)} Hz, median ` +
-      `${rates[Math.floor(rates.length / 2)].toFixed(1)} Hz, max ${rates[rates.length - 1].toFixed(1)} Hz`);
-
-    // 8. stationd restarts: the page says so and reconnects by itself.
-    const exit = await stop(stationd);
-    assert.equal(exit.code, 0);
-    await until("the page noticing", async () => /reconnecting/.test((await view(page)).conn), 10000);
-    await shot(page, "11-stationd-down");
-    stationd = startStationd(station, port, toolPort, 2);
-    await until("the page reconnected", async () => {
-      const v = await view(page);
-      return v.conn === "connected" && v.connects >= 2;
-    }, 30000);
-    await until("a state from the new stationd", () => page.evaluate(() => window.hmi.state.uptime_s < 30 && window.hmi.state.seq > 2), 10000);
-    await shot(page, "12-reconnected");
 
     // The journal: the part id on the cycle, the skip with who.
     assert.ok(sql("SELECT part_id FROM cycles").split("\n").includes("PART-0042"));
