@@ -99,14 +99,25 @@ struct Case {
   /// least amplitude (1 m/s² RMS), whose 0.3 s rundowns (0.1 s of them at full amplitude
   /// inside the motor's 0.1 s ramps) it misses: 0.6 s there (a limit, reported).
   double shortest = 0.3;
+  /// Electric only: the broadband share of the RMS (0 all tonal, 1 all broadband); below
+  /// zero the simulator's default mix.
+  double broadband_fraction = -1.0;
 };
+
+MotorSignature profile(const Case& c) {
+  MotorSignature m = profile(c.profile, c.rms);
+  if (c.broadband_fraction >= 0.0) {
+    m.broadband_fraction = c.broadband_fraction;
+  }
+  return m;
+}
 
 class RundownProfiles : public ::testing::TestWithParam<Case> {};
 
 TEST_P(RundownProfiles, OneOnsetPerRundownAtEveryDuration) {
   const Case c = GetParam();
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    Bench bench(profile(c.profile, c.rms), seed);
+    Bench bench(profile(c), seed);
     int rundowns = 0;
     bench.still(1.5);
     for (double duration : {0.3, 0.6, 1.5, 3.0, 8.0}) {
@@ -128,7 +139,7 @@ TEST_P(RundownProfiles, OneOnsetPerRundownAtEveryDuration) {
 TEST_P(RundownProfiles, FreeRunInTheAirIsNoRundown) {
   const Case c = GetParam();
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    Bench bench(profile(c.profile, c.rms), seed);
+    Bench bench(profile(c), seed);
     bench.still(1.5);
     bench.moving(3.0, MotorActivity::FreeRun);
     bench.still(0.5);
@@ -142,7 +153,9 @@ TEST_P(RundownProfiles, FreeRunInTheAirIsNoRundown) {
 }
 
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
-  return std::string(motor_profile_name(info.param.profile)) + "_" +
+  const double broadband = info.param.broadband_fraction;
+  const std::string spectrum = broadband < 0.0 ? "" : broadband > 0.5 ? "_broadband" : "_tonal";
+  return std::string(motor_profile_name(info.param.profile)) + spectrum + "_" +
          std::to_string(static_cast<int>(info.param.rms)) + "ms2";
 }
 
@@ -151,7 +164,12 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{MotorProfile::Electric, 1.0}, Case{MotorProfile::Electric, 15.0},
                       Case{MotorProfile::Pneumatic, 1.0, 0.6}, Case{MotorProfile::Pneumatic, 15.0},
                       Case{MotorProfile::Pulse, 1.0, 0.6}, Case{MotorProfile::Pulse, 15.0},
-                      Case{MotorProfile::Thesis, 22.0}),
+                      Case{MotorProfile::Thesis, 22.0},
+                      // The spectrum's two ends at the amplitudes' two ends.
+                      Case{MotorProfile::Electric, 1.0, 0.3, 0.0},
+                      Case{MotorProfile::Electric, 15.0, 0.3, 0.0},
+                      Case{MotorProfile::Electric, 1.0, 0.3, 1.0},
+                      Case{MotorProfile::Electric, 15.0, 0.3, 1.0}),
     case_name);
 
 TEST(RundownTones, AliasedToneNearTheSampleRateStillCounts) {
