@@ -103,11 +103,11 @@ TEST(ImuMagTracker, ZuptAndBoltResetKeepDriftFromAccumulating) {
 TEST(ImuMagTracker, HolderResetRestoresThePose) {
   StationModel s = two_bolt_station();
   HolderModel holder;
-  holder.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(50 * kDeg, Eigen::Vector3d::UnitY()));
+  holder.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(50 * kRadPerDeg, Eigen::Vector3d::UnitY()));
   holder.tip = {0.3, 0.1, 0.2};
   s.holder = holder;
   Pose seated;
-  seated.q = holder.orientation * Eigen::AngleAxisd(6 * kDeg, Eigen::Vector3d::UnitZ());
+  seated.q = holder.orientation * Eigen::AngleAxisd(6 * kRadPerDeg, Eigen::Vector3d::UnitZ());
   seated.p = holder.tip - seated.q * s.tip_offset;
   const SyntheticRun run = simulate(s, seated, {{Segment::Hold, 3.0, {}, -1}});
   ImuMagTracker tracker(s, ImuMagParams{});
@@ -119,7 +119,7 @@ TEST(ImuMagTracker, HolderResetRestoresThePose) {
     in_holder = in_holder || tracker.state().in_holder;
   }
   EXPECT_TRUE(in_holder);
-  EXPECT_LT(tracker.state().orientation.angularDistance(seated.q), 0.5 * kDeg);
+  EXPECT_LT(tracker.state().orientation.angularDistance(seated.q), 0.5 * kRadPerDeg);
   EXPECT_LT((tracker.state().tip - holder.tip).norm(), 0.005);
 }
 

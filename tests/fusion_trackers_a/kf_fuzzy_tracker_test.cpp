@@ -44,7 +44,7 @@ TEST(KfFuzzyTracker, BoltCorrectionRemovesAnInitialHeadingError) {
   const SyntheticRun run = simulate(s, start_pose(), three_fastenings(s));
   // Start 12° off in heading: the tip is ~35 mm off until the first bolt (5-19).
   const Eigen::Quaterniond wrong =
-      Eigen::Quaterniond(Eigen::AngleAxisd(12 * kDeg, Eigen::Vector3d::UnitZ())) * start_pose().q;
+      Eigen::Quaterniond(Eigen::AngleAxisd(12 * kRadPerDeg, Eigen::Vector3d::UnitZ())) * start_pose().q;
   KfFuzzyTracker tracker(s, KfFuzzyParams{});
   tracker.reset(known(wrong));
   const RunResult r = replay(tracker, run, s);
@@ -64,7 +64,7 @@ TEST(KfFuzzyTracker, SpinningOnTheWireIsNotStationary) {
   // Turn about the vertical through the tracked point, the balancer reading unchanged.
   for (int i = 1; i <= 6; ++i) {
     Pose to = spun;
-    to.q = Eigen::Quaterniond(Eigen::AngleAxisd(i * 60 * kDeg, Eigen::Vector3d::UnitZ())) *
+    to.q = Eigen::Quaterniond(Eigen::AngleAxisd(i * 60 * kRadPerDeg, Eigen::Vector3d::UnitZ())) *
            start_pose().q;
     script.push_back({Segment::Move, 0.5, to, -1});
   }
@@ -81,7 +81,7 @@ TEST(KfFuzzyTracker, SpinningOnTheWireIsNotStationary) {
   }
   EXPECT_EQ(stationary_while_spinning, 0);
   // The gyro carried the heading through the spin.
-  EXPECT_LT(tracker.state().orientation.angularDistance(run.truth.back().pose.q), 2 * kDeg);
+  EXPECT_LT(tracker.state().orientation.angularDistance(run.truth.back().pose.q), 2 * kRadPerDeg);
 }
 
 } // namespace

@@ -36,7 +36,7 @@ inline std::vector<Segment> three_fastenings(const StationModel& s, double settl
   std::vector<Segment> script;
   script.push_back({Segment::Hold, 2.0, {}, -1});
   const std::array<std::pair<int, double>, 3> visits{
-      {{0, 20 * kDeg}, {1, -15 * kDeg}, {3, 5 * kDeg}}};
+      {{0, 20 * kRadPerDeg}, {1, -15 * kRadPerDeg}, {3, 5 * kRadPerDeg}}};
   for (const auto& [bolt, yaw] : visits) {
     script.push_back(
         {Segment::Move, 2.2, pose_at_bolt(s, s.bolts[static_cast<std::size_t>(bolt)], yaw), -1});
@@ -50,8 +50,8 @@ inline std::vector<Segment> three_fastenings(const StationModel& s, double settl
 inline Pose start_pose() {
   Pose p;
   p.p = {0.0, -0.1, 0.35};
-  p.q = Eigen::Quaterniond(Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitY()) *
-                           Eigen::AngleAxisd(-30 * kDeg, Eigen::Vector3d::UnitZ()));
+  p.q = Eigen::Quaterniond(Eigen::AngleAxisd(10 * kRadPerDeg, Eigen::Vector3d::UnitY()) *
+                           Eigen::AngleAxisd(-30 * kRadPerDeg, Eigen::Vector3d::UnitZ()));
   return p;
 }
 

@@ -168,7 +168,7 @@ struct TrackerConfig {
 
 /// [interlock]: timing and retry policy (architecture.md, "The interlock policy").
 struct InterlockConfig {
-  double imu_stale_ms = 50.0;
+  double imu_stale_ms = 70.0; // a loaded 2-core PC delivered pty bytes up to 57 ms late (issue 12)
   double balancer_stale_ms = 100.0;
   double tool_stale_ms = 500.0;
   int nok_retries = 2;           ///< NOK retries before an alarm

@@ -679,7 +679,12 @@ bool KfPf::check_contradiction(double min_innovation) {
 
 void KfPf::apply_heading_check(double window_s) {
   auto& hc = st_.heading_check;
-  if (!st_.orientation_known || st_.hypotheses.size() > 1 || !heading_check_.measures(hc)) {
+  // Only while nothing better has fixed the heading (an unknown start, a turn onto
+  // the measured heading): once a known start, the holder or a bolt has, the cloud
+  // and the refiner know it better than the check, whose estimate carries a few
+  // degrees of the balancer's latency (a lag δ turns a curved motion by ω·δ).
+  if (!st_.orientation_known || st_.heading_anchored || st_.hypotheses.size() > 1 ||
+      !heading_check_.measures(hc)) {
     return;
   }
   // Each window end reuses the pairs of the last memory_s: the variance is taken
