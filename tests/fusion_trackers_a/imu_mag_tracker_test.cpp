@@ -103,7 +103,8 @@ TEST(ImuMagTracker, ZuptAndBoltResetKeepDriftFromAccumulating) {
 TEST(ImuMagTracker, HolderResetRestoresThePose) {
   StationModel s = two_bolt_station();
   HolderModel holder;
-  holder.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(50 * kRadPerDeg, Eigen::Vector3d::UnitY()));
+  holder.orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(50 * kRadPerDeg, Eigen::Vector3d::UnitY()));
   holder.tip = {0.3, 0.1, 0.2};
   s.holder = holder;
   Pose seated;

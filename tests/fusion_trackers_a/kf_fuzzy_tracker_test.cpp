@@ -44,7 +44,8 @@ TEST(KfFuzzyTracker, BoltCorrectionRemovesAnInitialHeadingError) {
   const SyntheticRun run = simulate(s, start_pose(), three_fastenings(s));
   // Start 12° off in heading: the tip is ~35 mm off until the first bolt (5-19).
   const Eigen::Quaterniond wrong =
-      Eigen::Quaterniond(Eigen::AngleAxisd(12 * kRadPerDeg, Eigen::Vector3d::UnitZ())) * start_pose().q;
+      Eigen::Quaterniond(Eigen::AngleAxisd(12 * kRadPerDeg, Eigen::Vector3d::UnitZ())) *
+      start_pose().q;
   KfFuzzyTracker tracker(s, KfFuzzyParams{});
   tracker.reset(known(wrong));
   const RunResult r = replay(tracker, run, s);

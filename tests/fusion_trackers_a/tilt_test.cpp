@@ -1,6 +1,6 @@
 // Tilt correction (4-23..4-26).
-#include <fastrack/fusion/units.hpp>
 #include <fastrack/fusion/trackers/tracker_imu_mag_tilt.hpp>
+#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,6 @@
 
 namespace fastrack::fusion {
 namespace {
-
 
 Eigen::Quaterniond random_q(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);

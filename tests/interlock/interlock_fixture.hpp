@@ -15,6 +15,7 @@ namespace fastrack::interlock::testing {
 
 inline config::Station make_station() {
   config::Station s;
+  s.interlock.imu_stale_ms = 50.0; // the tests' timing is written for this limit
   s.name = "interlock-test";
   const double xs[] = {0.0, 0.1, 0.2, 0.3, 0.4};
   for (int i = 0; i < 5; ++i) {
