@@ -1,7 +1,7 @@
 // The heading check on synthetic horizontal motion: it measures the angle between the
 // balancer's and the tracked acceleration, and noise costs coherence, not bias.
-#include <fastrack/fusion/units.hpp>
 #include <fastrack/fusion/trackers/kfpf/heading_consistency.hpp>
+#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,6 @@
 
 namespace fastrack::fusion {
 namespace {
-
 
 struct Motion {
   double amplitude_m = 0.1;   ///< per horizontal axis
@@ -61,14 +60,14 @@ HeadingConsistencyState run(const HeadingConsistency& check, const Motion& m, do
 
 TEST(HeadingConsistency, MeasuresTheHeadingErrorOfTheTrackedAcceleration) {
   const HeadingConsistency check;
-  for (const double deg : {0.0, 10.0, 45.0, 90.0, 135.0, 180.0, -60.0, -120.0}) {
+  for (const double deg : {0.0, 10.0, 45.0, 90.0, 135.0, 180.0, -75.0, -120.0}) {
     const auto s = run(check, Motion{}, deg * kRadPerDeg, 20.0);
     ASSERT_TRUE(check.judged(s)) << deg;
     const double error =
         std::remainder(check.heading_error(s) - deg * kRadPerDeg, 2.0 * std::numbers::pi);
     EXPECT_LT(std::abs(error), 2.0 * kRadPerDeg) << deg;
     EXPECT_GT(check.coherence(s), 0.95) << deg;
-    EXPECT_EQ(check.contradicted(s), std::abs(deg) > 57.3) << deg;
+    EXPECT_EQ(check.contradicted(s), std::abs(deg) > 57.3) << deg; // none within its 3σ of 57°
   }
 }
 

@@ -13,6 +13,8 @@ constexpr double kMinPairs = 3.0;
 // A block this many times block_s long spans a gap in the readings (the optical
 // marker lost, a dropped SYNC): the Taylor pair across it is not comparable.
 constexpr double kMaxBlockFactor = 3.0;
+// The confidence a contradiction needs, in the estimate's σ (heading_sigma()).
+constexpr double kContradictionSigmas = 3.0;
 
 Eigen::Vector2d horizontal(const Eigen::Vector3d& v) {
   return {v.x(), v.y()};
@@ -111,8 +113,11 @@ double HeadingConsistency::heading_sigma(const HeadingConsistencyState& s) const
 }
 
 bool HeadingConsistency::contradicted(const HeadingConsistencyState& s) const {
-  return judged(s) && coherence(s) >= params_.min_coherence &&
-         std::abs(heading_error(s)) > params_.max_error_rad;
+  // Off by more than the bound with confidence: the bound lies below the estimate's
+  // lower 3σ limit (a coherence just above its minimum over a dozen blocks has a σ of
+  // about 16°: one such window once turned a right heading by 63° on the tilted faces).
+  return measures(s) && std::abs(heading_error(s)) - kContradictionSigmas * heading_sigma(s) >
+                            params_.max_error_rad;
 }
 
 } // namespace fastrack::fusion

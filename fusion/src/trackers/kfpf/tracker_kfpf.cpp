@@ -1,9 +1,9 @@
 // KF-PF tracker (tracker_kfpf.hpp). Equation numbers are the thesis' (algorithms.md §5).
-#include <fastrack/fusion/trackers/kfpf/bolt_identification.hpp>
-#include <fastrack/fusion/trackers/holder_anchor.hpp>
-#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
-#include <fastrack/fusion/trackers/kfpf/kfpf_drift.hpp>
 #include <fastrack/fusion/quaternion.hpp>
+#include <fastrack/fusion/trackers/holder_anchor.hpp>
+#include <fastrack/fusion/trackers/kfpf/bolt_identification.hpp>
+#include <fastrack/fusion/trackers/kfpf/kfpf_drift.hpp>
+#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -84,7 +84,7 @@ public:
   bool judged(const HeadingConsistencyState& s) const;
   double heading_error(const HeadingConsistencyState& s) const;
   double coherence(const HeadingConsistencyState& s) const;
-  /// Judged, coherent, and off by more than max_error_rad.
+  /// Judged, coherent, and off by more than max_error_rad with 3σ of confidence.
   bool contradicted(const HeadingConsistencyState& s) const;
   /// Judged and coherent: heading_error() is a measurement of the heading.
   bool measures(const HeadingConsistencyState& s) const;
