@@ -1,6 +1,6 @@
 // Thesis Table 3-1 and the 100-simulation claim of Ch. 3 (algorithms.md §1).
-#include <fastrack/fusion/units.hpp>
 #include <fastrack/fusion/calibration/accel_calibration.hpp>
+#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,6 @@
 
 namespace fastrack::fusion {
 namespace {
-
 
 // Gravity direction in the sensor frame after roll φ about x, then pitch θ about y.
 Eigen::Vector3d tilt(double roll_deg, double pitch_deg, double g) {

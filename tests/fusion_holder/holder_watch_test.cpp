@@ -2,11 +2,11 @@
 // in the trackers on synthetic motion around the holder: seated at rest in the holder,
 // out as soon as it is lifted, never for a pass through the holder, a hover at the wrong
 // tilt or a rest beside it; the seat re-anchors a wrong heading.
-#include <fastrack/fusion/units.hpp>
 #include "holder_motion.hpp"
 
 #include <fastrack/fusion/detectors/holder_watch.hpp>
 #include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
+#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,6 @@
 
 namespace fastrack::fusion {
 namespace {
-
 
 HolderInputs seated_inputs(const StationModel& s, double t, double phi = 0.0) {
   const Eigen::Quaterniond q =

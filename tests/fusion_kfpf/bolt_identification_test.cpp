@@ -1,10 +1,10 @@
 // Bolt identification in the KF-PF (§3, §4): the gate, the per-particle
 // choice, the multi-hypothesis split over close candidates and its deferred
 // resolution, and the orientation correction at a bolt.
-#include <fastrack/fusion/units.hpp>
+#include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/kfpf/bolt_identification.hpp>
 #include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
-#include <fastrack/fusion/quaternion.hpp>
+#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 

@@ -2,12 +2,12 @@
 // alone (a knock does not turn the heading; its noise is measured from the samples),
 // the KF-PF's re-spread when the measurements contradict the cloud, the unobserved
 // heading, and set_state() restoring the refiner with the rest of the filter.
-#include <fastrack/fusion/units.hpp>
 #include "synthetic_motion.hpp"
 
-#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
-#include <fastrack/fusion/trackers/kfpf/kfpf_refiner.hpp>
 #include <fastrack/fusion/quaternion.hpp>
+#include <fastrack/fusion/trackers/kfpf/kfpf_refiner.hpp>
+#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
+#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
 // The KF-PF on synthetic motion: it converges from a known and from an unknown
 // start, is deterministic per seed, and the EKF baseline tracks the same data.
-#include <fastrack/fusion/units.hpp>
 #include "synthetic_motion.hpp"
 
-#include <fastrack/fusion/trackers/tracker_ekf.hpp>
-#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/tracker.hpp>
+#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
+#include <fastrack/fusion/trackers/tracker_ekf.hpp>
+#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 
@@ -15,7 +15,6 @@
 
 namespace fastrack::fusion {
 namespace {
-
 
 StationModel synthetic_station(const test::SyntheticMotion& m) {
   StationModel s;

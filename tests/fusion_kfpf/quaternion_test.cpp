@@ -1,7 +1,7 @@
 // Quaternion utilities: the strapdown step, the tilt start, BROAD's error split
 // and the orientation at a bolt (5-19).
-#include <fastrack/fusion/units.hpp>
 #include <fastrack/fusion/quaternion.hpp>
+#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,6 @@
 
 namespace fastrack::fusion {
 namespace {
-
 
 TEST(Quaternion, IntegratingAConstantRateGivesTheAxisAngleRotation) {
   const Eigen::Vector3d omega(0.3, -0.2, 0.9);

@@ -3,8 +3,8 @@
 // and the naive per-particle-covariance form. The input is a hand-like motion
 // at 285.7 Hz (BROAD's rate) with a position every 10 ms; a position update is
 // counted in the sample it precedes, as in a real run.
-#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_benchmark_reference.hpp>
+#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 
 #include <benchmark/benchmark.h>
 

@@ -1,8 +1,8 @@
 // fastrack simulate: write a simulated session folder (wire.md §4) from a station and a
 // scenario, deterministic per seed.
-#include <fastrack/fusion/units.hpp>
 #include "subcommand.hpp"
 
+#include <fastrack/fusion/units.hpp>
 #include <fastrack/sim/session_simulator.hpp>
 
 #include <cmath>
@@ -52,8 +52,8 @@ int run_simulate(const sim::SimulationOptions& options) {
               static_cast<unsigned long long>(s.missing_tpdo));
   const auto& e = s.imu_errors;
   std::printf("drawn gyro bias [%.4f %.4f %.4f] °/s, accel bias [%.4f %.4f %.4f] m/s²\n",
-              e.gyro_bias[0] * kDegPerRad, e.gyro_bias[1] * kDegPerRad, e.gyro_bias[2] * kDegPerRad, e.accel_bias[0],
-              e.accel_bias[1], e.accel_bias[2]);
+              e.gyro_bias[0] * kDegPerRad, e.gyro_bias[1] * kDegPerRad, e.gyro_bias[2] * kDegPerRad,
+              e.accel_bias[0], e.accel_bias[1], e.accel_bias[2]);
   return 0;
 }
 

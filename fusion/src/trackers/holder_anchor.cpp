@@ -1,6 +1,6 @@
 // Re-anchoring at the holder (holder_anchor.hpp).
-#include <fastrack/fusion/trackers/holder_anchor.hpp>
 #include <fastrack/fusion/quaternion.hpp>
+#include <fastrack/fusion/trackers/holder_anchor.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -2,9 +2,9 @@
 // attitude error (Solà, "Quaternion kinematics for the error-state Kalman
 // filter", 2017, §7, global-error form):
 //   δṗ = δv,  δv̇ = −[C(f − b_a)]× δθ − C δb_a,  δθ̇ = −C δb_g,  δḃ = w.
-#include <fastrack/fusion/trackers/tracker_ekf.hpp>
-#include <fastrack/fusion/trackers/holder_anchor.hpp>
 #include <fastrack/fusion/quaternion.hpp>
+#include <fastrack/fusion/trackers/holder_anchor.hpp>
+#include <fastrack/fusion/trackers/tracker_ekf.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,8 @@
 // make_tracker (tracker.hpp): the trackers by name. fusion-A's two trackers are
 // linked in when their headers exist.
-#include <fastrack/fusion/trackers/tracker_ekf.hpp>
-#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 #include <fastrack/fusion/tracker.hpp>
+#include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
+#include <fastrack/fusion/trackers/tracker_ekf.hpp>
 
 #if __has_include(<fastrack/fusion/trackers/tracker_imu_mag.hpp>)
 #include <fastrack/fusion/trackers/tracker_imu_mag.hpp>

@@ -17,7 +17,6 @@ namespace fastrack::perturb {
 
 namespace {
 
-
 // Byte offsets of the fields in 0xC2 and 0xCB (wire.md §1): accel at 1, rate at 13.
 constexpr std::size_t kAccelOffset = 1;
 constexpr std::size_t kRateOffset = 13;

@@ -1,7 +1,7 @@
 // Bolt identification for the KF-PF (bolt_identification.hpp).
+#include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/kfpf/bolt_identification.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_drift.hpp>
-#include <fastrack/fusion/quaternion.hpp>
 
 #include <algorithm>
 #include <cmath>

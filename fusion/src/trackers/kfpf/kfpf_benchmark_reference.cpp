@@ -1,14 +1,15 @@
 // Per-particle-covariance KF-PF for the benchmark (kfpf_benchmark_reference.hpp).
+#include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_benchmark_reference.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_position_filter.hpp>
-#include <fastrack/fusion/quaternion.hpp>
 
 #include <algorithm>
 #include <cmath>
 
 namespace fastrack::fusion {
 
-KfPfBenchmarkReference::KfPfBenchmarkReference(const StationModel& station, const KfPfParams& params, std::uint64_t seed)
+KfPfBenchmarkReference::KfPfBenchmarkReference(const StationModel& station,
+                                               const KfPfParams& params, std::uint64_t seed)
     : station_(station)
     , params_(params)
     , random_(seed) {
@@ -17,8 +18,8 @@ KfPfBenchmarkReference::KfPfBenchmarkReference(const StationModel& station, cons
   weights_.assign(particles_.size(), 0.0);
 }
 
-void KfPfBenchmarkReference::reset(const Eigen::Quaterniond& orientation, const Eigen::Vector3d& position,
-                      const Eigen::Vector3d& bias) {
+void KfPfBenchmarkReference::reset(const Eigen::Quaterniond& orientation,
+                                   const Eigen::Vector3d& position, const Eigen::Vector3d& bias) {
   bias_ = bias;
   const auto& pf = params_.position;
   for (auto& p : particles_) {

@@ -1,7 +1,7 @@
 // The KF-PF's use of the balancer error estimate (kfpf_drift.hpp).
+#include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/kfpf/bolt_identification.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_drift.hpp>
-#include <fastrack/fusion/quaternion.hpp>
 
 #include <Eigen/Geometry>
 

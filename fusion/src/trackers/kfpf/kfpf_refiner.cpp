@@ -1,6 +1,6 @@
 // The KF-PF's error-state refiner (kfpf_refiner.hpp).
-#include <fastrack/fusion/trackers/kfpf/kfpf_refiner.hpp>
 #include <fastrack/fusion/quaternion.hpp>
+#include <fastrack/fusion/trackers/kfpf/kfpf_refiner.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -10,8 +10,8 @@
 #pragma once
 
 #include <fastrack/fusion/detectors/holder_detector.hpp>
-#include <fastrack/fusion/station_model.hpp>
 #include <fastrack/fusion/detectors/stationary_detector.hpp>
+#include <fastrack/fusion/station_model.hpp>
 #include <fastrack/fusion/types.hpp>
 
 #include <Eigen/Core>

@@ -4,10 +4,10 @@
 // balancer, which measures it every 10 ms.
 #pragma once
 
-#include <fastrack/fusion/trackers/tracker_ekf.hpp>
 #include <fastrack/fusion/detectors/holder_watch.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_params.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_state.hpp>
+#include <fastrack/fusion/trackers/tracker_ekf.hpp>
 
 #include <Eigen/Core>
 

@@ -7,9 +7,9 @@
 // The balancer is not used: update_position() is ignored.
 #pragma once
 
+#include <fastrack/fusion/calibration/gyro_calibration.hpp>
 #include <fastrack/fusion/detectors/fastening_detector.hpp>
 #include <fastrack/fusion/detectors/fastening_detector_mag.hpp>
-#include <fastrack/fusion/calibration/gyro_calibration.hpp>
 #include <fastrack/fusion/detectors/holder_detector.hpp>
 #include <fastrack/fusion/detectors/stationary_detector.hpp>
 #include <fastrack/fusion/tracker.hpp>

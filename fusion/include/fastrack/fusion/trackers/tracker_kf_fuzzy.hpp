@@ -9,8 +9,8 @@
 // full orientation correction at each identified bolt (5-19, Rule 5-12).
 #pragma once
 
-#include <fastrack/fusion/detectors/fastening_detector.hpp>
 #include <fastrack/fusion/calibration/gyro_calibration.hpp>
+#include <fastrack/fusion/detectors/fastening_detector.hpp>
 #include <fastrack/fusion/detectors/holder_watch.hpp>
 #include <fastrack/fusion/detectors/stationary_detector_fuzzy.hpp>
 #include <fastrack/fusion/tracker.hpp>

@@ -4,10 +4,10 @@
 // and the orientation correction at the identified bolt (§4, 5-19).
 #pragma once
 
-#include <fastrack/fusion/trackers/kfpf/kfpf_params.hpp>
-#include <fastrack/fusion/trackers/kfpf/kfpf_state.hpp>
 #include <fastrack/fusion/station_model.hpp>
 #include <fastrack/fusion/tracker.hpp>
+#include <fastrack/fusion/trackers/kfpf/kfpf_params.hpp>
+#include <fastrack/fusion/trackers/kfpf/kfpf_state.hpp>
 
 #include <vector>
 

@@ -5,9 +5,9 @@
 // Riccati recursion and the structure-of-arrays layout save.
 #pragma once
 
+#include <fastrack/fusion/station_model.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_params.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_random.hpp>
-#include <fastrack/fusion/station_model.hpp>
 #include <fastrack/fusion/types.hpp>
 
 #include <Eigen/Core>
@@ -19,7 +19,8 @@ namespace fastrack::fusion {
 
 class KfPfBenchmarkReference {
 public:
-  KfPfBenchmarkReference(const StationModel& station, const KfPfParams& params, std::uint64_t seed = 1);
+  KfPfBenchmarkReference(const StationModel& station, const KfPfParams& params,
+                         std::uint64_t seed = 1);
 
   /// Starts every particle at `orientation` (tight Gaussian) and `position`, gyro bias `bias`.
   void reset(const Eigen::Quaterniond& orientation, const Eigen::Vector3d& position,

@@ -4,9 +4,9 @@
 #pragma once
 
 #include <fastrack/fusion/detectors/holder_watch.hpp>
+#include <fastrack/fusion/station_model.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_params.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_state.hpp>
-#include <fastrack/fusion/station_model.hpp>
 
 namespace fastrack::fusion {
 

@@ -3,13 +3,13 @@
 // the integrator report); thesis values are cited where they apply.
 #pragma once
 
-#include <fastrack/fusion/trackers/kfpf/balancer_drift.hpp>
 #include <fastrack/fusion/detectors/fastening_detector.hpp>
+#include <fastrack/fusion/detectors/rundown_arbiter.hpp>
+#include <fastrack/fusion/trackers/kfpf/balancer_drift.hpp>
 #include <fastrack/fusion/trackers/kfpf/heading_consistency.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_position_filter.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_refiner.hpp>
 #include <fastrack/fusion/trackers/kfpf/magnetic_heading.hpp>
-#include <fastrack/fusion/detectors/rundown_arbiter.hpp>
 
 namespace fastrack::fusion {
 

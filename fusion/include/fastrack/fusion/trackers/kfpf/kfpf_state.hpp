@@ -3,15 +3,15 @@
 // the random source. `KfPf::set_state()` can put the filter anywhere.
 #pragma once
 
+#include <fastrack/fusion/detectors/holder_watch.hpp>
+#include <fastrack/fusion/detectors/rundown_arbiter.hpp>
+#include <fastrack/fusion/tracker.hpp>
 #include <fastrack/fusion/trackers/kfpf/balancer_drift.hpp>
 #include <fastrack/fusion/trackers/kfpf/heading_consistency.hpp>
-#include <fastrack/fusion/detectors/holder_watch.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_position_filter.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_random.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_refiner.hpp>
 #include <fastrack/fusion/trackers/kfpf/magnetic_heading.hpp>
-#include <fastrack/fusion/detectors/rundown_arbiter.hpp>
-#include <fastrack/fusion/tracker.hpp>
 #include <fastrack/fusion/types.hpp>
 
 #include <array>

@@ -7,10 +7,10 @@
 #pragma once
 
 #include <fastrack/fusion/detectors/holder_watch.hpp>
-#include <fastrack/fusion/trackers/kfpf/kfpf_params.hpp>
-#include <fastrack/fusion/trackers/kfpf/kfpf_state.hpp>
 #include <fastrack/fusion/detectors/rundown_arbiter.hpp>
 #include <fastrack/fusion/tracker.hpp>
+#include <fastrack/fusion/trackers/kfpf/kfpf_params.hpp>
+#include <fastrack/fusion/trackers/kfpf/kfpf_state.hpp>
 
 #include <cstddef>
 #include <cstdint>
