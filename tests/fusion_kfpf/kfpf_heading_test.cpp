@@ -1,7 +1,7 @@
 // The KF-PF's heading guards (issue 10): a wrong heading is found under vibration
 // that hides it from the innovations, the effective sample size decides when a pool
 // is resampled, and the magnetometer's heading with its disturbance rejection.
-#include "synthetic_motion.hpp"
+#include "kfpf_fixture.hpp"
 
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/kfpf/magnetic_heading.hpp>
@@ -16,36 +16,6 @@
 namespace fastrack::fusion {
 namespace {
 
-StationModel station_for(const test::SyntheticMotion& m) {
-  StationModel s;
-  s.gravity = m.gravity;
-  s.tip_offset = {0.165, 0.0, -0.04};
-  s.imu_rate_hz = m.imu_rate_hz;
-  return s;
-}
-
-void feed(KfPf& tracker, const test::SampleStream& samples, double until_s) {
-  std::size_t j = 0;
-  for (const auto& s : samples.imu) {
-    if (seconds(s.t) > until_s) {
-      break;
-    }
-    while (j < samples.positions.size() && samples.positions[j].t <= s.t) {
-      tracker.update_position(samples.positions[j++]);
-    }
-    tracker.update_imu(s);
-  }
-}
-
-TrackerInit known_at(const test::SyntheticMotion& m, double heading_offset) {
-  TrackerInit init;
-  init.mode = InitMode::Known;
-  init.orientation =
-      Eigen::AngleAxisd(heading_offset, Eigen::Vector3d::UnitZ()) * m.orientation(0.0);
-  init.position = m.position(0.0);
-  return init;
-}
-
 TEST(KfPfHeading, AWrongHeadingIsFoundUnderAVibrationThatHidesItFromTheInnovations) {
   // 3 m/s² of white vibration per sample (a phone on the IMU, BROAD 26): the
   // innovations' expectation grows with it, and the contradiction by innovations
@@ -54,9 +24,9 @@ TEST(KfPfHeading, AWrongHeadingIsFoundUnderAVibrationThatHidesItFromTheInnovatio
   test::SyntheticMotion m;
   m.accel_noise = 3.0;
   const auto samples = test::make_samples(m, 40.0, 11);
-  KfPf tracker(station_for(m), kfpf_params_for(20), 5);
-  tracker.reset(known_at(m, 2.1)); // 120° off
-  feed(tracker, samples, 40.0);
+  KfPf tracker(test::station_for(m), kfpf_params_for(20), 5);
+  tracker.reset(test::known_start(m, 2.1)); // 120° off
+  test::feed(tracker, samples, 40.0);
   EXPECT_GE(tracker.filter_state().respreads, 1);
   EXPECT_LT(std::abs(orientation_error(tracker.state().orientation, m.orientation(40.0)).heading) *
                 kDegPerRad,
@@ -68,9 +38,9 @@ TEST(KfPfHeading, TheRightHeadingIsLeftAloneUnderTheSameVibration) {
   test::SyntheticMotion m;
   m.accel_noise = 3.0;
   const auto samples = test::make_samples(m, 40.0, 12);
-  KfPf tracker(station_for(m), kfpf_params_for(20), 6);
-  tracker.reset(known_at(m, 0.0));
-  feed(tracker, samples, 40.0);
+  KfPf tracker(test::station_for(m), kfpf_params_for(20), 6);
+  tracker.reset(test::known_start(m, 0.0));
+  test::feed(tracker, samples, 40.0);
   // Never turned: no re-spread, and the heading within what 3 m/s² of vibration
   // costs the refiner itself (2.8° here; the check measures only until a known
   // start, the holder or a bolt has fixed the heading).
@@ -84,22 +54,22 @@ TEST(KfPfHeading, PoolsAreResampledOnlyWhenTheirEffectiveSampleSizeFalls) {
   const test::SyntheticMotion m;
   const auto samples = test::make_samples(m, 30.0, 13);
   // Known start: the particles agree, their weights stay even, resampling is rare.
-  KfPf known(station_for(m), kfpf_params_for(20), 7);
-  known.reset(known_at(m, 0.0));
-  feed(known, samples, 30.0);
+  KfPf known(test::station_for(m), kfpf_params_for(20), 7);
+  known.reset(test::known_start(m, 0.0));
+  test::feed(known, samples, 30.0);
   // Unknown start: the first windows tell the headings apart, and the pool is
   // resampled onto the right one.
-  KfPf unknown(station_for(m), kfpf_params_for(20), 7);
+  KfPf unknown(test::station_for(m), kfpf_params_for(20), 7);
   unknown.reset(TrackerInit{});
-  feed(unknown, samples, 30.0);
+  test::feed(unknown, samples, 30.0);
   EXPECT_GE(unknown.filter_state().resamplings, 1);
   EXPECT_LT(known.filter_state().resamplings, unknown.filter_state().resamplings);
   // Always resampling (the thesis) is the fraction 1.
   KfPfParams always = kfpf_params_for(20);
   always.resample_ess_fraction = 1.0;
-  KfPf thesis(station_for(m), always, 7);
-  thesis.reset(known_at(m, 0.0));
-  feed(thesis, samples, 30.0);
+  KfPf thesis(test::station_for(m), always, 7);
+  thesis.reset(test::known_start(m, 0.0));
+  test::feed(thesis, samples, 30.0);
   EXPECT_GT(thesis.filter_state().resamplings, 5 * std::max(1L, known.filter_state().resamplings));
 }
 

@@ -1,6 +1,6 @@
 // The KF-PF's thesis options, kept beside the defaults (issue 10: tested or removed):
 // the APE likelihood (6-10, 6-15) and the best particle as the output.
-#include "synthetic_motion.hpp"
+#include "kfpf_fixture.hpp"
 
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
@@ -11,44 +11,15 @@
 namespace fastrack::fusion {
 namespace {
 
-StationModel station_for(const test::SyntheticMotion& m) {
-  StationModel s;
-  s.gravity = m.gravity;
-  s.tip_offset = {0.165, 0.0, -0.04};
-  s.imu_rate_hz = m.imu_rate_hz;
-  return s;
-}
-
-void feed(KfPf& tracker, const test::SampleStream& samples, double until_s) {
-  std::size_t j = 0;
-  for (const auto& s : samples.imu) {
-    if (seconds(s.t) > until_s) {
-      break;
-    }
-    while (j < samples.positions.size() && samples.positions[j].t <= s.t) {
-      tracker.update_position(samples.positions[j++]);
-    }
-    tracker.update_imu(s);
-  }
-}
-
-TrackerInit known(const test::SyntheticMotion& m) {
-  TrackerInit init;
-  init.mode = InitMode::Known;
-  init.orientation = m.orientation(0.0);
-  init.position = m.position(0.0);
-  return init;
-}
-
 TEST(KfPfOptions, TheThesisApeLikelihoodTracksAKnownStart) {
   const test::SyntheticMotion m;
   const auto samples = test::make_samples(m, 20.0, 21);
   KfPfParams params = kfpf_params_for(20);
   params.likelihood = KfPfLikelihood::Ape;
   params.refiner.enabled = false; // the thesis' filter: the cloud alone
-  KfPf tracker(station_for(m), params, 3);
-  tracker.reset(known(m));
-  feed(tracker, samples, 20.0);
+  KfPf tracker(test::station_for(m), params, 3);
+  tracker.reset(test::known_start(m));
+  test::feed(tracker, samples, 20.0);
   ASSERT_TRUE(tracker.state().valid);
   EXPECT_LT(tracker.state().orientation.angularDistance(m.orientation(20.0)) * kDegPerRad, 3.0);
 }
@@ -59,17 +30,17 @@ TEST(KfPfOptions, TheBestParticleOutputIsThatParticle) {
   KfPfParams params = kfpf_params_for(20);
   params.output = KfPfOutput::BestParticle;
   params.refiner.enabled = false; // else the refiner's orientation is the output
-  KfPf tracker(station_for(m), params, 4);
-  tracker.reset(known(m));
-  feed(tracker, samples, 12.0);
+  KfPf tracker(test::station_for(m), params, 4);
+  tracker.reset(test::known_start(m));
+  test::feed(tracker, samples, 12.0);
   const Eigen::Quaterniond best = tracker.particle(tracker.filter_state().best);
   EXPECT_EQ(tracker.state().orientation.coeffs(), best.coeffs());
   EXPECT_LT(best.angularDistance(m.orientation(12.0)) * kDegPerRad, 3.0);
   // The weighted mean differs from it (the cloud has a spread).
   params.output = KfPfOutput::WeightedMean;
-  KfPf mean(station_for(m), params, 4);
-  mean.reset(known(m));
-  feed(mean, samples, 12.0);
+  KfPf mean(test::station_for(m), params, 4);
+  mean.reset(test::known_start(m));
+  test::feed(mean, samples, 12.0);
   EXPECT_NE(mean.state().orientation.coeffs(), mean.particle(mean.filter_state().best).coeffs());
 }
 

@@ -2,7 +2,7 @@
 // alone (a knock does not turn the heading; its noise is measured from the samples),
 // the KF-PF's re-spread when the measurements contradict the cloud, the unobserved
 // heading, and set_state() restoring the refiner with the rest of the filter.
-#include "synthetic_motion.hpp"
+#include "kfpf_fixture.hpp"
 
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_refiner.hpp>
@@ -18,33 +18,6 @@ namespace fastrack::fusion {
 namespace {
 
 constexpr double kG = 9.81;
-
-StationModel station_for(const test::SyntheticMotion& m) {
-  StationModel s;
-  s.gravity = m.gravity;
-  s.tip_offset = {0.165, 0.0, -0.04};
-  s.imu_rate_hz = m.imu_rate_hz;
-  return s;
-}
-
-/// Feeds the samples in (from_s, until_s].
-void feed(KfPf& tracker, const test::SampleStream& samples, double until_s, double from_s = -1.0) {
-  std::size_t j = 0;
-  for (const auto& s : samples.imu) {
-    if (seconds(s.t) > until_s) {
-      break;
-    }
-    while (j < samples.positions.size() && samples.positions[j].t <= s.t) {
-      const auto& p = samples.positions[j++];
-      if (seconds(p.t) > from_s) {
-        tracker.update_position(p);
-      }
-    }
-    if (seconds(s.t) > from_s) {
-      tracker.update_imu(s);
-    }
-  }
-}
 
 double heading_error_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return orientation_error(a, b).heading * kDegPerRad;
@@ -96,13 +69,13 @@ TEST(ErrorStateRefiner, TheCloudFarOffIsBeyondTheFallbackGate) {
 TEST(KfPfRefiner, KnownStartEngagesTheRefinerAndTracks) {
   const test::SyntheticMotion m;
   const auto samples = test::make_samples(m, 20.0);
-  KfPf tracker(station_for(m), kfpf_params_for(20), 3);
+  KfPf tracker(test::station_for(m), kfpf_params_for(20), 3);
   TrackerInit init;
   init.mode = InitMode::Known;
   init.orientation = m.orientation(0.0);
   init.position = m.position(0.0);
   tracker.reset(init);
-  feed(tracker, samples, 20.0);
+  test::feed(tracker, samples, 20.0);
   EXPECT_TRUE(tracker.filter_state().refiner.engaged);
   EXPECT_EQ(tracker.state().orientation.coeffs(), tracker.filter_state().refiner.q.coeffs());
   EXPECT_LT(tracker.state().orientation.angularDistance(m.orientation(20.0)) * kDegPerRad, 1.0);
@@ -113,13 +86,13 @@ TEST(KfPfRefiner, ContradictedCloudIsRespreadAndFindsTheHeading) {
   // particle, the cloud is re-spread about its tilt and chooses the heading again.
   test::SyntheticMotion m;
   const auto samples = test::make_samples(m, 40.0);
-  KfPf tracker(station_for(m), kfpf_params_for(20), 9);
+  KfPf tracker(test::station_for(m), kfpf_params_for(20), 9);
   TrackerInit init;
   init.mode = InitMode::Known;
   init.orientation = Eigen::AngleAxisd(2.1, Eigen::Vector3d::UnitZ()) * m.orientation(0.0);
   init.position = m.position(0.0);
   tracker.reset(init);
-  feed(tracker, samples, 40.0);
+  test::feed(tracker, samples, 40.0);
   EXPECT_GE(tracker.filter_state().respreads, 1);
   EXPECT_LT(heading_error_deg(tracker.state().orientation, m.orientation(40.0)), 3.0);
   EXPECT_TRUE(tracker.state().valid);
@@ -131,15 +104,15 @@ TEST(KfPfRefiner, TurningWithoutTranslationLeavesTheHeadingUnobserved) {
   const auto samples = test::make_samples(m, 40.0);
   KfPfParams params = kfpf_params_for(20);
   params.heading_unobserved_s = 20.0;
-  KfPf tracker(station_for(m), params, 3);
+  KfPf tracker(test::station_for(m), params, 3);
   TrackerInit init;
   init.mode = InitMode::Known;
   init.orientation = m.orientation(0.0);
   init.position = m.position(0.0);
   tracker.reset(init);
-  feed(tracker, samples, m.rest_s + 15.0);
+  test::feed(tracker, samples, m.rest_s + 15.0);
   EXPECT_TRUE(tracker.state().valid); // 15 s of turning: still within the bound
-  feed(tracker, samples, 40.0, m.rest_s + 15.0);
+  test::feed(tracker, samples, 40.0, m.rest_s + 15.0);
   EXPECT_TRUE(tracker.filter_state().heading_unobserved);
   EXPECT_FALSE(tracker.state().valid);
 }
@@ -147,16 +120,16 @@ TEST(KfPfRefiner, TurningWithoutTranslationLeavesTheHeadingUnobserved) {
 TEST(KfPfRefiner, SetStateRestoresTheRefinerWithTheFilter) {
   const test::SyntheticMotion m;
   const auto samples = test::make_samples(m, 12.0);
-  KfPf tracker(station_for(m), kfpf_params_for(20), 4);
+  KfPf tracker(test::station_for(m), kfpf_params_for(20), 4);
   TrackerInit init;
   init.mode = InitMode::Known;
   init.orientation = m.orientation(0.0);
   init.position = m.position(0.0);
   tracker.reset(init);
-  feed(tracker, samples, 6.0);
+  test::feed(tracker, samples, 6.0);
   const KfPfState saved = tracker.filter_state();
   const Eigen::Quaterniond at_save = tracker.filter_state().refiner.q;
-  feed(tracker, samples, 12.0, 6.0);
+  test::feed(tracker, samples, 12.0, 6.0);
   EXPECT_FALSE(tracker.filter_state().refiner.q.isApprox(at_save));
   tracker.set_state(saved);
   EXPECT_TRUE(tracker.filter_state().refiner.q.isApprox(at_save));
@@ -170,19 +143,19 @@ TEST(KfPfState, SetStateMakesAnotherTrackerContinueExactlyAsTheFirst) {
   // events are all in KfPfState).
   const test::SyntheticMotion m;
   const auto samples = test::make_samples(m, 12.0);
-  KfPf first(station_for(m), kfpf_params_for(20), 4);
+  KfPf first(test::station_for(m), kfpf_params_for(20), 4);
   first.reset(TrackerInit{}); // unknown start: the random source decides
-  feed(first, samples, 6.0);
+  test::feed(first, samples, 6.0);
   const KfPfState saved = first.filter_state();
-  KfPf second(station_for(m), kfpf_params_for(20), 99);
+  KfPf second(test::station_for(m), kfpf_params_for(20), 99);
   TrackerInit other;
   other.mode = InitMode::Known;
   other.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(2.0, Eigen::Vector3d::UnitZ()));
   second.reset(other);
-  feed(second, samples, 3.0);
+  test::feed(second, samples, 3.0);
   second.set_state(saved);
-  feed(first, samples, 12.0, 6.0);
-  feed(second, samples, 12.0, 6.0);
+  test::feed(first, samples, 12.0, 6.0);
+  test::feed(second, samples, 12.0, 6.0);
   EXPECT_EQ(first.state().orientation.coeffs(), second.state().orientation.coeffs());
   EXPECT_EQ(first.state().tip, second.state().tip);
   EXPECT_EQ(first.filter_state().respreads, second.filter_state().respreads);

@@ -39,19 +39,10 @@ void anchor_particles(KfPfState& st, const HolderWatch& holder, const StationMod
                               phi * st.random.normal());
       q = (centre * rotation_vector_to_quaternion(r)).normalized();
     }
-    ps.q[0][i] = q.w();
-    ps.q[1][i] = q.x();
-    ps.q[2][i] = q.y();
-    ps.q[3][i] = q.z();
-    ps.weight[i] = w0;
-    ps.ape[i] = 0.0;
-    ps.innovation[i] = 0.0;
+    ps.place(i, q, w0);
   }
   // (6-10) compares from here: the calculated tracks restart from the KF's.
-  for (std::size_t c = 0; c < 3; ++c) {
-    std::copy(ps.p[c].begin(), ps.p[c].end(), ps.pc[c].begin());
-    std::copy(ps.v[c].begin(), ps.v[c].end(), ps.vc[c].begin());
-  }
+  ps.restart_calculated_tracks();
   // The tip spread the φ play leaves: a turn about tool z moves the tip by φ·|L_xy|.
   const double lever = std::hypot(station.tip_offset.x(), station.tip_offset.y());
   st.tip_spread_m2 = (phi * lever) * (phi * lever);

@@ -28,19 +28,8 @@ void gate_candidates(const Eigen::Vector3d& tracked_point, const StationModel& s
 
 namespace {
 
-Eigen::Quaterniond particle_q(const ParticleArrays& ps, std::size_t i) {
-  return {ps.q[0][i], ps.q[1][i], ps.q[2][i], ps.q[3][i]};
-}
-
 Eigen::Vector3d particle_tip(const ParticleArrays& ps, std::size_t i, const Eigen::Vector3d& l) {
-  return Eigen::Vector3d(ps.p[0][i], ps.p[1][i], ps.p[2][i]) + particle_q(ps, i) * l;
-}
-
-void set_q(ParticleArrays& ps, std::size_t i, const Eigen::Quaterniond& q) {
-  ps.q[0][i] = q.w();
-  ps.q[1][i] = q.x();
-  ps.q[2][i] = q.y();
-  ps.q[3][i] = q.z();
+  return Eigen::Vector3d(ps.p[0][i], ps.p[1][i], ps.p[2][i]) + ps.orientation(i) * l;
 }
 
 /// §4: the particle moves towards the orientation the bolt implies by the gain
@@ -48,7 +37,7 @@ void set_q(ParticleArrays& ps, std::size_t i, const Eigen::Quaterniond& q) {
 void correct_at_bolt(KfPfState& st, std::size_t i, const StationModel& station,
                      const KfPfParams& params, BoltIndex bolt, double gain) {
   const BoltModel& b = station.bolts[static_cast<std::size_t>(bolt)];
-  const Eigen::Quaterniond qi = particle_q(st.particles, i);
+  const Eigen::Quaterniond qi = st.particles.orientation(i);
   const Eigen::Quaterniond q_bolt =
       orientation_at_bolt(corrected_reading(st), b.position, b.axis, station.tip_offset, qi);
   restart_at_bolt(st, i, gain >= 1.0 ? q_bolt : qi.slerp(gain, q_bolt), params);
@@ -67,11 +56,11 @@ double bolt_correction_gain(const KfPfState& st, const StationModel& station,
   }
   const auto& ps = st.particles;
   const std::size_t n = ps.size();
-  const Eigen::Quaterniond centre = particle_q(ps, st.best);
+  const Eigen::Quaterniond centre = ps.orientation(st.best);
   // Spread of the cloud about the best particle, and the mean's distance from the bolt's.
   double spread = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double angle = particle_q(ps, i).angularDistance(centre);
+    const double angle = ps.orientation(i).angularDistance(centre);
     spread += ps.weight[i] * angle * angle;
   }
   const Eigen::Quaterniond mean = ps.mean_orientation(st.best);
@@ -104,7 +93,7 @@ void restart_at_bolt(KfPfState& st, std::size_t i, const Eigen::Quaterniond& q,
   const double sigma =
       params.respread_fraction * params.orientation_noise * std::sqrt(params.window_s);
   const Eigen::Vector3d r(st.random.normal(), st.random.normal(), st.random.normal());
-  set_q(ps, i, (q * rotation_vector_to_quaternion(sigma * r)).normalized());
+  ps.set_orientation(i, (q * rotation_vector_to_quaternion(sigma * r)).normalized());
   for (std::size_t c = 0; c < 3; ++c) {
     ps.pc[c][i] = ps.p[c][i];
     ps.vc[c][i] = ps.v[c][i];

@@ -67,6 +67,27 @@ void ParticleArrays::copy_from(const ParticleArrays& s, std::size_t from, std::s
   hypothesis[to] = s.hypothesis[from];
 }
 
+void ParticleArrays::set_orientation(std::size_t i, const Eigen::Quaterniond& o) {
+  q[0][i] = o.w();
+  q[1][i] = o.x();
+  q[2][i] = o.y();
+  q[3][i] = o.z();
+}
+
+void ParticleArrays::place(std::size_t i, const Eigen::Quaterniond& o, double w) {
+  set_orientation(i, o);
+  weight[i] = w;
+  ape[i] = 0.0;
+  innovation[i] = 0.0;
+}
+
+void ParticleArrays::restart_calculated_tracks() {
+  for (std::size_t c = 0; c < 3; ++c) {
+    std::copy(p[c].begin(), p[c].end(), pc[c].begin());
+    std::copy(v[c].begin(), v[c].end(), vc[c].begin());
+  }
+}
+
 Eigen::Quaterniond ParticleArrays::mean_orientation(std::size_t centre) const {
   Eigen::Vector4d sum = Eigen::Vector4d::Zero();
   for (std::size_t i = 0; i < size(); ++i) {
@@ -95,8 +116,7 @@ KfPf::KfPf(const StationModel& station, const KfPfParams& params, std::uint64_t 
 }
 
 Eigen::Quaterniond KfPf::particle(std::size_t i) const {
-  const auto& q = st_.particles.q;
-  return {q[0][i], q[1][i], q[2][i], q[3][i]};
+  return st_.particles.orientation(i);
 }
 
 void KfPf::reset(const TrackerInit& init) {
@@ -190,18 +210,9 @@ void KfPf::respread_after_saturation() {
     const double angle = span * (static_cast<double>(i) + offset) / static_cast<double>(n);
     const Eigen::Quaterniond q =
         (particle(i) * rotation_vector_to_quaternion(angle * axis)).normalized();
-    ps.q[0][i] = q.w();
-    ps.q[1][i] = q.x();
-    ps.q[2][i] = q.y();
-    ps.q[3][i] = q.z();
-    ps.weight[i] = 1.0 / static_cast<double>(n);
-    ps.ape[i] = 0.0;
-    ps.innovation[i] = 0.0;
+    ps.place(i, q, 1.0 / static_cast<double>(n));
   }
-  for (std::size_t c = 0; c < 3; ++c) {
-    std::copy(ps.p[c].begin(), ps.p[c].end(), ps.pc[c].begin());
-    std::copy(ps.v[c].begin(), ps.v[c].end(), ps.vc[c].begin());
-  }
+  ps.restart_calculated_tracks();
   st_.saturation_axis.setZero();
   st_.saturated_time_s = 0.0;
   st_.window_elapsed_s = 0.0;
@@ -234,10 +245,7 @@ void KfPf::draw_particles(const Eigen::Quaterniond& centre, double sigma, bool s
       const Eigen::Vector3d r(st_.random.normal(), st_.random.normal(), st_.random.normal());
       q = (centre * rotation_vector_to_quaternion(sigma * r)).normalized();
     }
-    ps.q[0][i] = q.w();
-    ps.q[1][i] = q.x();
-    ps.q[2][i] = q.y();
-    ps.q[3][i] = q.z();
+    ps.set_orientation(i, q);
   }
 }
 
@@ -253,10 +261,7 @@ void KfPf::finish_initialisation() {
   // The rest ended with a disturbance that was the motion's start: its turn.
   for (std::size_t i = 0; i < ps.size(); ++i) {
     const Eigen::Quaterniond q = (particle(i) * st_.disturbance_turn).normalized();
-    ps.q[0][i] = q.w();
-    ps.q[1][i] = q.x();
-    ps.q[2][i] = q.y();
-    ps.q[3][i] = q.z();
+    ps.set_orientation(i, q);
   }
   Eigen::Vector3d p0 = st_.init.position.value_or(Eigen::Vector3d::Zero());
   if (st_.have_position) {
@@ -572,10 +577,7 @@ void KfPf::step_particles(const Eigen::Vector3d& omega, const Eigen::Vector3d& f
   if (still) {
     // The window is extended while stationary (Rule 6-4): nothing is compared,
     // and the calculated track restarts from the KF when motion resumes.
-    for (std::size_t c = 0; c < 3; ++c) {
-      std::copy(ps.p[c].begin(), ps.p[c].end(), ps.pc[c].begin());
-      std::copy(ps.v[c].begin(), ps.v[c].end(), ps.vc[c].begin());
-    }
+    ps.restart_calculated_tracks();
   }
 }
 
@@ -713,18 +715,9 @@ void KfPf::respread_heading() {
     const double yaw =
         offset + 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
     const Eigen::Quaterniond q = tilt_and_yaw(down, yaw);
-    ps.q[0][i] = q.w();
-    ps.q[1][i] = q.x();
-    ps.q[2][i] = q.y();
-    ps.q[3][i] = q.z();
-    ps.weight[i] = w0;
-    ps.ape[i] = 0.0;
-    ps.innovation[i] = 0.0;
+    ps.place(i, q, w0);
   }
-  for (std::size_t c = 0; c < 3; ++c) {
-    std::copy(ps.p[c].begin(), ps.p[c].end(), ps.pc[c].begin());
-    std::copy(ps.v[c].begin(), ps.v[c].end(), ps.vc[c].begin());
-  }
+  ps.restart_calculated_tracks();
   st_.window_elapsed_s = 0.0;
   st_.window_length_s = params_.first_window_unknown_s;
   st_.orientation_known = false;
@@ -863,10 +856,7 @@ void KfPf::end_window() {
     fresh.ape[i] = 0.0;
     fresh.innovation[i] = 0.0;
   }
-  for (std::size_t c = 0; c < 3; ++c) {
-    std::copy(fresh.p[c].begin(), fresh.p[c].end(), fresh.pc[c].begin());
-    std::copy(fresh.v[c].begin(), fresh.v[c].end(), fresh.vc[c].begin());
-  }
+  fresh.restart_calculated_tracks();
   st_.best = new_best;
   st_.window_elapsed_s = 0.0;
   st_.window_length_s = params_.window_s;

@@ -38,6 +38,16 @@ struct ParticleArrays {
   std::size_t size() const { return ape.size(); }
   /// Copies particle `from` of `source` into slot `to`.
   void copy_from(const ParticleArrays& source, std::size_t from, std::size_t to);
+  /// Particle i's orientation (tool -> fixed), and setting it.
+  Eigen::Quaterniond orientation(std::size_t i) const {
+    return {q[0][i], q[1][i], q[2][i], q[3][i]};
+  }
+  void set_orientation(std::size_t i, const Eigen::Quaterniond& o);
+  /// Particle i placed anew (a re-spread, an anchor): orientation `o`, weight `w`, and
+  /// nothing of the window's comparison yet.
+  void place(std::size_t i, const Eigen::Quaterniond& o, double w);
+  /// The calculated (open-loop) tracks restart from the KF's, (6-4, 6-5).
+  void restart_calculated_tracks();
   /// The weighted mean orientation: the normalised weighted sum of the quaternions,
   /// each sign-aligned with particle `centre` (a good mean for a concentrated cloud).
   Eigen::Quaterniond mean_orientation(std::size_t centre) const;
