@@ -28,6 +28,7 @@ find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 
 # Layers, in dependency order (architecture.md, "Layout").
+add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(fusion)
 add_subdirectory(drivers)

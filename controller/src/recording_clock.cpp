@@ -1,6 +1,6 @@
 #include "recording_clock.hpp"
 
-#include <fastrack/protocol/host_clock.hpp>
+#include <fastrack/core/host_clock.hpp>
 
 #include <chrono>
 

@@ -5,10 +5,10 @@
 #include <fastrack/balancer/balancer_station.hpp>
 #include <fastrack/config/station_model.hpp>
 #include <fastrack/controller/realtime.hpp>
+#include <fastrack/core/host_clock.hpp>
 #include <fastrack/gx2/gx2_station.hpp>
 #include <fastrack/interlock/describe.hpp>
 #include <fastrack/journal/interlock_records.hpp>
-#include <fastrack/protocol/host_clock.hpp>
 
 #include <boost/asio/post.hpp>
 
@@ -604,7 +604,7 @@ StationStatus StationDaemon::status() const {
   s.alarm = interlock::to_string(is.alarm);
   s.faults = is.faults;
   s.fault_text = fault_names(is.faults);
-  s.tip = track.tip;
+  s.tip = to_eigen(track.tip);
   s.tip_sigma_mm = track.tip_sigma * 1e3;
   s.tracker_valid = track.valid;
   s.tracker = std::string(tracker_->name());

@@ -5,8 +5,8 @@
 // on_operator_command().
 #include "station_daemon.hpp"
 
+#include <fastrack/core/host_clock.hpp>
 #include <fastrack/interlock/describe.hpp>
-#include <fastrack/protocol/host_clock.hpp>
 #include <fastrack/teach/teach_run.hpp>
 
 #include <boost/asio/post.hpp>

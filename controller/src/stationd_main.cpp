@@ -11,7 +11,7 @@
 #include "station_daemon.hpp"
 
 #include <fastrack/config/station.hpp>
-#include <fastrack/protocol/host_clock.hpp>
+#include <fastrack/core/host_clock.hpp>
 
 #include <CLI/CLI.hpp>
 

@@ -1,4 +1,4 @@
-// The tool controller's reports as the tracker takes them (fusion::ToolRunEvent)
+// The tool controller's reports as the tracker takes them (ToolRunEvent)
 // and as tool.log records them (wire.md §4): the edges of its STATUS_WORD
 // (RUNNING rises: a rundown started; ENABLED_ECHO: its own enable), its results
 // and its link. Any tool-controller backend that reports toolctl events (Modbus
@@ -7,7 +7,7 @@
 #pragma once
 
 #include <fastrack/config/station.hpp>
-#include <fastrack/fusion/tool_run_event.hpp>
+#include <fastrack/core/tool_run_event.hpp>
 #include <fastrack/session/tool_log.hpp>
 #include <fastrack/toolctl/tool_events.hpp>
 
@@ -16,8 +16,8 @@
 namespace fastrack::controller {
 
 struct ToolRunReport {
-  std::optional<fusion::ToolRunEvent> event; ///< for the tracker (none for a Pset change)
-  session::ToolLogRecord record;             ///< for tool.log (t on the host clock)
+  std::optional<ToolRunEvent> event; ///< for the tracker (none for a Pset change)
+  session::ToolLogRecord record;     ///< for tool.log (t on the host clock)
 };
 
 class ToolRunFeed {

@@ -7,11 +7,12 @@ namespace fastrack::interlock {
 
 BoltTarget make_target(const config::Bolt& bolt) {
   BoltTarget t;
-  t.position = Eigen::Vector3d(bolt.position[0], bolt.position[1], bolt.position[2]);
-  const Eigen::Vector3d axis(bolt.axis[0], bolt.axis[1], bolt.axis[2]);
+  t.position = Vec3(bolt.position[0], bolt.position[1], bolt.position[2]);
+  const Vec3 axis(bolt.axis[0], bolt.axis[1], bolt.axis[2]);
   // The loader checks the axis is a unit vector; normalising again keeps the
   // projections below exact for a slightly off file value.
-  t.axis = axis.norm() > 0.0 ? Eigen::Vector3d(axis.normalized()) : Eigen::Vector3d(0, 0, 1);
+  const double length = axis.norm();
+  t.axis = length > 0.0 ? (1.0 / length) * axis : Vec3(0.0, 0.0, 1.0);
   t.shape = bolt.tolerance.shape;
   t.radius = bolt.tolerance.radius;
   t.half_length = bolt.tolerance.half_length;
@@ -21,8 +22,8 @@ BoltTarget make_target(const config::Bolt& bolt) {
   return t;
 }
 
-bool tip_inside(const BoltTarget& bolt, const Eigen::Vector3d& tip, double margin) {
-  const Eigen::Vector3d d = tip - bolt.position;
+bool tip_inside(const BoltTarget& bolt, const Vec3& tip, double margin) {
+  const Vec3 d = tip - bolt.position;
   if (bolt.shape == config::ToleranceShape::Sphere) {
     return d.norm() <= bolt.radius + margin; // ‖tip − B‖ ≤ r
   }
@@ -38,7 +39,7 @@ double bounding_radius(const BoltTarget& bolt) {
   return std::hypot(bolt.radius, bolt.half_length);
 }
 
-bool axis_within(const BoltTarget& bolt, const Eigen::Vector3d& tool_axis) {
+bool axis_within(const BoltTarget& bolt, const Vec3& tool_axis) {
   const double n = tool_axis.norm();
   if (!(n > 0.0)) {
     return false; // no axis (or NaN): not at any bolt

@@ -152,7 +152,8 @@ TEST(BalancerNode, BootsTheNodesAndAssemblesPositionsFromTpdo2) {
   const auto& p = h.positions.back();
   EXPECT_TRUE(p.valid);
   // 1 µm length steps, 2π/65536 angle steps at ~1.3 m: 0.13 mm at most.
-  EXPECT_LT((p.p - h.encoders->position).norm(), 2e-4) << p.p.transpose();
+  EXPECT_LT((p.p - h.encoders->position).norm(), 2e-4)
+      << p.p.x() << ' ' << p.p.y() << ' ' << p.p.z();
   EXPECT_EQ(p.p, protocol::cardan_position(h.geometry, p.raw_length, p.raw_alpha, p.raw_beta));
   for (std::size_t i = 1; i < h.positions.size(); ++i) {
     EXPECT_GT(h.positions[i].t, h.positions[i - 1].t);

@@ -1,6 +1,6 @@
 // The host clock's time scale (stationd --time-scale): brackets against the
 // steady clock, no wall-clock limits.
-#include <fastrack/protocol/host_clock.hpp>
+#include <fastrack/core/host_clock.hpp>
 
 #include <gtest/gtest.h>
 

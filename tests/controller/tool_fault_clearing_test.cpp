@@ -6,8 +6,8 @@
 #include "tool_event_adapter.hpp"
 #include "toolsim_process.hpp"
 
+#include <fastrack/core/host_clock.hpp>
 #include <fastrack/interlock/interlock.hpp>
-#include <fastrack/protocol/host_clock.hpp>
 #include <fastrack/toolctl/tool_controller.hpp>
 
 #include <gtest/gtest.h>

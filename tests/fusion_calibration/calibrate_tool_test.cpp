@@ -159,9 +159,8 @@ void write_session(const std::filesystem::path& dir, const Sensor& s) {
   for (const auto& sample : s.samples) {
     gx2::Gx2Sample g;
     for (std::size_t a = 0; a < 3; ++a) {
-      g.accel_g[a] = static_cast<float>(sample.accel(static_cast<Eigen::Index>(a)) /
-                                        gx2::kMetresPerSecond2PerG);
-      g.rate_rads[a] = static_cast<float>(sample.gyro(static_cast<Eigen::Index>(a)));
+      g.accel_g[a] = static_cast<float>(sample.accel[a] / gx2::kMetresPerSecond2PerG);
+      g.rate_rads[a] = static_cast<float>(sample.gyro[a]);
       g.mag_gauss[a] = 0.3F;
     }
     g.timer = static_cast<std::uint32_t>(static_cast<double>(sample.t) * 19660800.0 / 1e9);

@@ -1,4 +1,4 @@
-// Gyro bias (Rules 6-1..6-3) and Appendix B gain / acceleration sensitivity.
+// Appendix B gain / acceleration sensitivity (the start-up bias: initial_rest_test.cpp).
 #include <fastrack/fusion/calibration/gyro_calibration.hpp>
 
 #include <gtest/gtest.h>
@@ -8,24 +8,6 @@
 
 namespace fastrack::fusion {
 namespace {
-
-TEST(GyroBias, FirstSecondOutputsZeroThenSubtractsTheMean) {
-  GyroBiasEstimator est;
-  const Eigen::Vector3d bias(0.01, -0.02, 0.005);
-  std::mt19937_64 rng(1);
-  std::normal_distribution<double> n(0.0, 0.002);
-  TimeNs t = 0;
-  for (int i = 0; i < 100; ++i, t += 10'000'000) {
-    const Eigen::Vector3d w = est.update(t, bias + Eigen::Vector3d(n(rng), n(rng), n(rng)));
-    EXPECT_EQ(w, Eigen::Vector3d::Zero()); // Rule 6-1
-    EXPECT_FALSE(est.done());
-  }
-  const Eigen::Vector3d turning(0.5, 0.0, -0.25);
-  const Eigen::Vector3d w = est.update(t, bias + turning);
-  ASSERT_TRUE(est.done());
-  EXPECT_LT((est.bias() - bias).norm(), 0.001); // Rule 6-2
-  EXPECT_LT((w - turning).norm(), 0.001);       // Rule 6-3
-}
 
 TEST(GyroAppendixB, SensitivityBiasAndGainFromPosesAndOneTurn) {
   // Truth of (B-1): ω_meas = GG·ω + GB + GAS·A.

@@ -1,6 +1,6 @@
 // Thesis Table 3-1 and the 100-simulation claim of Ch. 3 (algorithms.md §1).
+#include <fastrack/core/units.hpp>
 #include <fastrack/fusion/calibration/accel_calibration.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 

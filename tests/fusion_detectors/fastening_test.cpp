@@ -39,14 +39,15 @@ Counts run(const Signal& sig, Detector& det, Step step) {
 
 Counts accel_only(const Signal& sig) {
   AccelFasteningDetector det;
-  return run(sig, det,
-             [](AccelFasteningDetector& d, const ImuSample& s) { return d.update(s.t, s.accel); });
+  return run(sig, det, [](AccelFasteningDetector& d, const ImuSample& s) {
+    return d.update(s.t, to_eigen(s.accel));
+  });
 }
 
 Counts with_mag(const Signal& sig) {
   MagFasteningDetector det;
   return run(sig, det, [](MagFasteningDetector& d, const ImuSample& s) {
-    return d.update(s.t, s.accel, s.mag);
+    return d.update(s.t, to_eigen(s.accel), to_eigen(s.mag));
   });
 }
 

@@ -1,6 +1,6 @@
 // §4.4.2: tool in its holder, (4-29), (4-30).
+#include <fastrack/core/units.hpp>
 #include <fastrack/fusion/detectors/holder_detector.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 

@@ -49,7 +49,9 @@ Outcome run(const Signal& sig, Step step) {
 
 Outcome rule_4_1(const Signal& sig) {
   ImuStationaryDetector det;
-  return run(sig, [&](const ImuSample& s) { return det.update(s.t, s.accel, s.gyro); });
+  return run(sig, [&](const ImuSample& s) {
+    return det.update(s.t, to_eigen(s.accel), to_eigen(s.gyro));
+  });
 }
 
 TEST(ImuStationary, Rule41FiresAfterOneSecondAtRest) {
@@ -63,7 +65,7 @@ TEST(ImuStationary, Rule41FiresAfterOneSecondAtRest) {
 
   ImuStationaryDetector det;
   for (const auto& s : sig.samples) {
-    det.update(s.t, s.accel, s.gyro);
+    det.update(s.t, to_eigen(s.accel), to_eigen(s.gyro));
   }
   EXPECT_LT((det.mean_accel() - Eigen::Vector3d(0, 0, test::kG)).norm(), 0.01);
 }
@@ -89,8 +91,8 @@ struct Smoothed {
   Eigen::Vector3d omega{0, 0, 0};
   Eigen::Vector3d accel{0, 0, test::kG};
   void update(const ImuSample& s) {
-    omega += 0.3 * (s.gyro - omega);
-    accel += 0.3 * (s.accel - accel);
+    omega += 0.3 * (to_eigen(s.gyro) - omega);
+    accel += 0.3 * (to_eigen(s.accel) - accel);
   }
 };
 
@@ -99,9 +101,9 @@ Outcome fuzzy(const Signal& sig, Track track) {
   Smoothed kf;
   return run(sig, [&](const ImuSample& s) {
     const PositionSample p = track.at(s.t);
-    det.update_position(p.t, p.p);
+    det.update_position(p.t, to_eigen(p.p));
     kf.update(s);
-    return det.update_imu(s.t, kf.omega, kf.accel, s.accel);
+    return det.update_imu(s.t, kf.omega, kf.accel, to_eigen(s.accel));
   });
 }
 
@@ -147,8 +149,8 @@ Outcome rule_6_4(const Signal& sig, Track track) {
   PositionStationaryDetector det;
   return run(sig, [&](const ImuSample& s) {
     const PositionSample p = track.at(s.t);
-    det.update_position(p.t, p.p);
-    return det.update_imu(s.t, s.accel, s.gyro);
+    det.update_position(p.t, to_eigen(p.p));
+    return det.update_imu(s.t, to_eigen(s.accel), to_eigen(s.gyro));
   });
 }
 
@@ -190,8 +192,8 @@ TEST(PositionStationary, LeavesStationaryWhenThePositionMoves) {
       track.p0.x() += 0.0005; // the tool starts to slide on the balancer
     }
     const PositionSample p = track.at(s.t);
-    det.update_position(p.t, p.p);
-    const bool st = det.update_imu(s.t, s.accel, s.gyro);
+    det.update_position(p.t, to_eigen(p.p));
+    const bool st = det.update_imu(s.t, to_eigen(s.accel), to_eigen(s.gyro));
     if (seconds(s.t) > 1.5 && seconds(s.t) < 2.0) {
       was = was || st;
     }

@@ -100,9 +100,9 @@ Timeline run_tracker(const fs::path& dir, const std::string& name,
       out.error_at_leave_deg.push_back(angle_deg(last_q, last_truth));
     }
     extend(out.seated, s.in_holder, seated_on, t);
-    last_q = s.orientation;
+    last_q = to_eigen(s.orientation);
     if (row.orientation) {
-      last_truth = *row.orientation;
+      last_truth = to_eigen(*row.orientation);
     }
     if (out.t_end == 0.0) {
       out.t_begin = t;

@@ -4,9 +4,9 @@
 // tilt or a rest beside it; the seat re-anchors a wrong heading.
 #include "holder_motion.hpp"
 
+#include <fastrack/core/units.hpp>
 #include <fastrack/fusion/detectors/holder_watch.hpp>
 #include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 
@@ -256,7 +256,7 @@ TEST_P(TrackerHolder, TheSeatReanchorsAWrongHeading) {
   double error_before = -1.0;
   double error_seated = -1.0;
   feed.run(*tracker, 8.0, [&](double, const TrackState& st, const test::Pose& truth) {
-    const double e = st.orientation.angularDistance(truth.q) / kRadPerDeg;
+    const double e = to_eigen(st.orientation).angularDistance(truth.q) / kRadPerDeg;
     if (!st.in_holder) {
       error_before = e;
     } else {

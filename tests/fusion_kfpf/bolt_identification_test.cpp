@@ -1,10 +1,10 @@
 // Bolt identification in the KF-PF (§3, §4): the gate, the per-particle
 // choice, the multi-hypothesis split over close candidates and its deferred
 // resolution, and the orientation correction at a bolt.
+#include <fastrack/core/units.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/kfpf/bolt_identification.hpp>
 #include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 
@@ -87,7 +87,7 @@ void run_task(KfPf& tracker, const TwoBoltTask& task, std::vector<BoltEvent>& ev
               0.02 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
     if (task.rundown(t)) {
       // The rundown's vibration: 50 Hz along the bit, peaks above 20 m/s² (Rules 5-4..5-7).
-      s.accel.z() += 15.0 * std::sin(2.0 * std::numbers::pi * 50.0 * t + 0.3);
+      s.accel[2] += 15.0 * std::sin(2.0 * std::numbers::pi * 50.0 * t + 0.3);
     }
     const Eigen::Quaterniond d =
         task.orientation(t - 0.5 * dt - 1e-5).conjugate() * task.orientation(t - 0.5 * dt + 1e-5);
@@ -141,7 +141,8 @@ TEST(KfPfBolts, SplitsOverCloseCandidatesAndResolvesAtTheNextBolt) {
   EXPECT_EQ(tracker.identified_sequence(), (std::vector<BoltIndex>{0, 3}));
   // After the resolution every particle is back in one pool, at the true pose.
   EXPECT_EQ(tracker.filter_state().hypotheses.size(), 1U);
-  EXPECT_LT(tracker.state().orientation.angularDistance(task.orientation(8.0)), 1.0 * kRadPerDeg);
+  EXPECT_LT(to_eigen(tracker.state().orientation).angularDistance(task.orientation(8.0)),
+            1.0 * kRadPerDeg);
   ASSERT_EQ(tracker.state().hypotheses.size(), 1U);
   EXPECT_EQ(tracker.state().hypotheses[0].sequence, (std::vector<BoltIndex>{0, 3}));
 }
@@ -163,7 +164,8 @@ TEST(KfPfBolts, OneCandidateFixesTheHeading) {
   EXPECT_EQ(events[1].bolt, 3);
   EXPECT_EQ(tracker.identified_sequence(), (std::vector<BoltIndex>{0, 3}));
   // §4: at the bolt the orientation is set from the geometry, the 6° are gone.
-  EXPECT_LT(tracker.state().orientation.angularDistance(task.orientation(8.0)), 1.0 * kRadPerDeg);
+  EXPECT_LT(to_eigen(tracker.state().orientation).angularDistance(task.orientation(8.0)),
+            1.0 * kRadPerDeg);
   EXPECT_LT((tracker.state().tip - task.bolt4()).norm(), 0.005);
 }
 

@@ -1,7 +1,7 @@
 // The heading check on synthetic horizontal motion: it measures the angle between the
 // balancer's and the tracked acceleration, and noise costs coherence, not bias.
+#include <fastrack/core/units.hpp>
 #include <fastrack/fusion/trackers/kfpf/heading_consistency.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 

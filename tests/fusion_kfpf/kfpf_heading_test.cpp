@@ -3,10 +3,10 @@
 // is resampled, and the magnetometer's heading with its disturbance rejection.
 #include "kfpf_fixture.hpp"
 
+#include <fastrack/core/units.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/kfpf/magnetic_heading.hpp>
 #include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 
@@ -28,9 +28,11 @@ TEST(KfPfHeading, AWrongHeadingIsFoundUnderAVibrationThatHidesItFromTheInnovatio
   tracker.reset(test::known_start(m, 2.1)); // 120° off
   test::feed(tracker, samples, 40.0);
   EXPECT_GE(tracker.filter_state().respreads, 1);
-  EXPECT_LT(std::abs(orientation_error(tracker.state().orientation, m.orientation(40.0)).heading) *
-                kDegPerRad,
-            3.0);
+  EXPECT_LT(
+      std::abs(
+          orientation_error(to_eigen(tracker.state().orientation), m.orientation(40.0)).heading) *
+          kDegPerRad,
+      3.0);
   EXPECT_TRUE(tracker.state().valid);
 }
 
@@ -45,9 +47,11 @@ TEST(KfPfHeading, TheRightHeadingIsLeftAloneUnderTheSameVibration) {
   // costs the refiner itself (2.8° here; the check measures only until a known
   // start, the holder or a bolt has fixed the heading).
   EXPECT_EQ(tracker.filter_state().respreads, 0);
-  EXPECT_LT(std::abs(orientation_error(tracker.state().orientation, m.orientation(40.0)).heading) *
-                kDegPerRad,
-            5.0);
+  EXPECT_LT(
+      std::abs(
+          orientation_error(to_eigen(tracker.state().orientation), m.orientation(40.0)).heading) *
+          kDegPerRad,
+      5.0);
 }
 
 TEST(KfPfHeading, PoolsAreResampledOnlyWhenTheirEffectiveSampleSizeFalls) {

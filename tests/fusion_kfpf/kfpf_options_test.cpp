@@ -2,9 +2,9 @@
 // the APE likelihood (6-10, 6-15) and the best particle as the output.
 #include "kfpf_fixture.hpp"
 
+#include <fastrack/core/units.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 
@@ -21,7 +21,8 @@ TEST(KfPfOptions, TheThesisApeLikelihoodTracksAKnownStart) {
   tracker.reset(test::known_start(m));
   test::feed(tracker, samples, 20.0);
   ASSERT_TRUE(tracker.state().valid);
-  EXPECT_LT(tracker.state().orientation.angularDistance(m.orientation(20.0)) * kDegPerRad, 3.0);
+  EXPECT_LT(to_eigen(tracker.state().orientation).angularDistance(m.orientation(20.0)) * kDegPerRad,
+            3.0);
 }
 
 TEST(KfPfOptions, TheBestParticleOutputIsThatParticle) {
@@ -34,14 +35,15 @@ TEST(KfPfOptions, TheBestParticleOutputIsThatParticle) {
   tracker.reset(test::known_start(m));
   test::feed(tracker, samples, 12.0);
   const Eigen::Quaterniond best = tracker.particle(tracker.filter_state().best);
-  EXPECT_EQ(tracker.state().orientation.coeffs(), best.coeffs());
+  EXPECT_EQ(to_eigen(tracker.state().orientation).coeffs(), best.coeffs());
   EXPECT_LT(best.angularDistance(m.orientation(12.0)) * kDegPerRad, 3.0);
   // The weighted mean differs from it (the cloud has a spread).
   params.output = KfPfOutput::WeightedMean;
   KfPf mean(test::station_for(m), params, 4);
   mean.reset(test::known_start(m));
   test::feed(mean, samples, 12.0);
-  EXPECT_NE(mean.state().orientation.coeffs(), mean.particle(mean.filter_state().best).coeffs());
+  EXPECT_NE(to_eigen(mean.state().orientation).coeffs(),
+            mean.particle(mean.filter_state().best).coeffs());
 }
 
 } // namespace

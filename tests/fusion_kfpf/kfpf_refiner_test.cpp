@@ -4,10 +4,10 @@
 // heading, and set_state() restoring the refiner with the rest of the filter.
 #include "kfpf_fixture.hpp"
 
+#include <fastrack/core/units.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_refiner.hpp>
 #include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 
@@ -77,8 +77,10 @@ TEST(KfPfRefiner, KnownStartEngagesTheRefinerAndTracks) {
   tracker.reset(init);
   test::feed(tracker, samples, 20.0);
   EXPECT_TRUE(tracker.filter_state().refiner.engaged);
-  EXPECT_EQ(tracker.state().orientation.coeffs(), tracker.filter_state().refiner.q.coeffs());
-  EXPECT_LT(tracker.state().orientation.angularDistance(m.orientation(20.0)) * kDegPerRad, 1.0);
+  EXPECT_EQ(to_eigen(tracker.state().orientation).coeffs(),
+            tracker.filter_state().refiner.q.coeffs());
+  EXPECT_LT(to_eigen(tracker.state().orientation).angularDistance(m.orientation(20.0)) * kDegPerRad,
+            1.0);
 }
 
 TEST(KfPfRefiner, ContradictedCloudIsRespreadAndFindsTheHeading) {
@@ -94,7 +96,7 @@ TEST(KfPfRefiner, ContradictedCloudIsRespreadAndFindsTheHeading) {
   tracker.reset(init);
   test::feed(tracker, samples, 40.0);
   EXPECT_GE(tracker.filter_state().respreads, 1);
-  EXPECT_LT(heading_error_deg(tracker.state().orientation, m.orientation(40.0)), 3.0);
+  EXPECT_LT(heading_error_deg(to_eigen(tracker.state().orientation), m.orientation(40.0)), 3.0);
   EXPECT_TRUE(tracker.state().valid);
 }
 
@@ -156,7 +158,8 @@ TEST(KfPfState, SetStateMakesAnotherTrackerContinueExactlyAsTheFirst) {
   second.set_state(saved);
   test::feed(first, samples, 12.0, 6.0);
   test::feed(second, samples, 12.0, 6.0);
-  EXPECT_EQ(first.state().orientation.coeffs(), second.state().orientation.coeffs());
+  EXPECT_EQ(to_eigen(first.state().orientation).coeffs(),
+            to_eigen(second.state().orientation).coeffs());
   EXPECT_EQ(first.state().tip, second.state().tip);
   EXPECT_EQ(first.filter_state().respreads, second.filter_state().respreads);
   EXPECT_EQ(first.filter_state().init.mode, InitMode::Unknown);

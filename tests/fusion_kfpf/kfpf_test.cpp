@@ -2,11 +2,11 @@
 // start, is deterministic per seed, and the EKF baseline tracks the same data.
 #include "synthetic_motion.hpp"
 
+#include <fastrack/core/units.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/tracker.hpp>
 #include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 #include <fastrack/fusion/trackers/tracker_ekf.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 
@@ -46,11 +46,12 @@ RunResult run(Tracker& tracker, const test::SyntheticMotion& m, const test::Samp
     if (t < from_s) {
       continue;
     }
-    const double e = orientation_error(tracker.state().orientation, m.orientation(t)).total;
+    const double e =
+        orientation_error(to_eigen(tracker.state().orientation), m.orientation(t)).total;
     const Eigen::Vector3d true_tip =
         m.position(t) + m.orientation(t) * Eigen::Vector3d(0.165, 0, -0.04);
     sum += e * e;
-    tip += (tracker.state().tip - true_tip).squaredNorm();
+    tip += (to_eigen(tracker.state().tip) - true_tip).squaredNorm();
     r.max_deg = std::max(r.max_deg, e * kDegPerRad);
     ++n;
   }
@@ -105,13 +106,13 @@ TEST(KfPf, SameSeedSameTrackOtherSeedAnotherOne) {
     t->reset(known_start(m));
     run(*t, m, samples, 0.0);
   }
-  EXPECT_EQ(a.state().orientation.coeffs(), b.state().orientation.coeffs());
+  EXPECT_EQ(to_eigen(a.state().orientation).coeffs(), to_eigen(b.state().orientation).coeffs());
   EXPECT_EQ(a.state().tip, b.state().tip);
-  EXPECT_NE(a.state().orientation.coeffs(), c.state().orientation.coeffs());
+  EXPECT_NE(to_eigen(a.state().orientation).coeffs(), to_eigen(c.state().orientation).coeffs());
   // A reset starts the same run again.
   a.reset(known_start(m));
   run(a, m, samples, 0.0);
-  EXPECT_EQ(a.state().orientation.coeffs(), b.state().orientation.coeffs());
+  EXPECT_EQ(to_eigen(a.state().orientation).coeffs(), to_eigen(b.state().orientation).coeffs());
 }
 
 TEST(KfPf, HoldsStillWhileStationary) {
@@ -123,7 +124,8 @@ TEST(KfPf, HoldsStillWhileStationary) {
   run(tracker, m, samples, 0.0);
   EXPECT_TRUE(tracker.state().stationary);
   // Rule 6-4: ω = 0 and no resampling, so the orientation stays at the start.
-  EXPECT_LT(tracker.state().orientation.angularDistance(m.orientation(0.0)) * kDegPerRad, 0.5);
+  EXPECT_LT(to_eigen(tracker.state().orientation).angularDistance(m.orientation(0.0)) * kDegPerRad,
+            0.5);
 }
 
 TEST(KfPf, RejectsImpossibleSettings) {

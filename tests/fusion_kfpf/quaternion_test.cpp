@@ -1,7 +1,7 @@
 // Quaternion utilities: the strapdown step, the tilt start, BROAD's error split
 // and the orientation at a bolt (5-19).
+#include <fastrack/core/units.hpp>
 #include <fastrack/fusion/quaternion.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 

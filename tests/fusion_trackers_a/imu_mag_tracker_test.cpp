@@ -77,7 +77,7 @@ TEST(ImuMagTracker, ZuptAndBoltResetKeepDriftFromAccumulating) {
   // An accelerometer bias the calibration missed: 0.03 m/s² on x.
   SyntheticRun biased = run;
   for (auto& sample : biased.imu) {
-    sample.accel.x() += 0.03;
+    sample.accel[0] += 0.03;
   }
   ImuMagParams params;
   params.use_magnetometer = false;
@@ -120,7 +120,7 @@ TEST(ImuMagTracker, HolderResetRestoresThePose) {
     in_holder = in_holder || tracker.state().in_holder;
   }
   EXPECT_TRUE(in_holder);
-  EXPECT_LT(tracker.state().orientation.angularDistance(seated.q), 0.5 * kRadPerDeg);
+  EXPECT_LT(to_eigen(tracker.state().orientation).angularDistance(seated.q), 0.5 * kRadPerDeg);
   EXPECT_LT((tracker.state().tip - holder.tip).norm(), 0.005);
 }
 

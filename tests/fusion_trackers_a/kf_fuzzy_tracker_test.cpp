@@ -82,7 +82,8 @@ TEST(KfFuzzyTracker, SpinningOnTheWireIsNotStationary) {
   }
   EXPECT_EQ(stationary_while_spinning, 0);
   // The gyro carried the heading through the spin.
-  EXPECT_LT(tracker.state().orientation.angularDistance(run.truth.back().pose.q), 2 * kRadPerDeg);
+  EXPECT_LT(to_eigen(tracker.state().orientation).angularDistance(run.truth.back().pose.q),
+            2 * kRadPerDeg);
 }
 
 } // namespace

@@ -5,9 +5,9 @@
 // strapdown integrator sees a consistent signal.
 #pragma once
 
+#include <fastrack/core/units.hpp>
 #include <fastrack/fusion/station_model.hpp>
 #include <fastrack/fusion/types.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

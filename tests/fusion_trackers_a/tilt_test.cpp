@@ -1,6 +1,6 @@
 // Tilt correction (4-23..4-26).
+#include <fastrack/core/units.hpp>
 #include <fastrack/fusion/trackers/tracker_imu_mag_tilt.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <gtest/gtest.h>
 

@@ -14,13 +14,13 @@ TEST(InterlockAllocation, AWholeCycleAllocatesNothing) {
   std::vector<TrackState> at_bolt(3);
   for (int i = 0; i < 3; ++i) {
     const auto& p = station.bolts[static_cast<std::size_t>(i)].position;
-    at_bolt[static_cast<std::size_t>(i)].tip = Eigen::Vector3d(p[0], p[1], p[2]);
+    at_bolt[static_cast<std::size_t>(i)].tip = Vec3(p[0], p[1], p[2]);
     at_bolt[static_cast<std::size_t>(i)].valid = true;
     at_bolt[static_cast<std::size_t>(i)].tip_sigma = 0.003;
     at_bolt[static_cast<std::size_t>(i)].hypotheses = {{i, 0.9, {0, 1}}, {i, 0.1, {1, 0}}};
   }
   TrackState elsewhere = at_bolt[0];
-  elsewhere.tip = Eigen::Vector3d(0.35, 0.0, 0.0);
+  elsewhere.tip = Vec3(0.35, 0.0, 0.0);
   elsewhere.hypotheses = {{kNoBolt, 1.0, {}}};
   std::vector<Event> seen;
   seen.reserve(1000);

@@ -18,7 +18,7 @@ TEST_F(InterlockTest, TipOnTheToleranceEdgeDoesNotFlipEnable) {
   std::vector<Event> all;
   for (int i = 0; i < 40; ++i) {
     const double r = (i % 2 == 0) ? 0.011 : 0.014;
-    track(at_point(bolt_pos(idx("B1")) + Eigen::Vector3d(0.0, r, 0.0)));
+    track(at_point(bolt_pos(idx("B1")) + Vec3(0.0, r, 0.0)));
     all.insert(all.end(), last.begin(), last.end());
   }
   EXPECT_EQ(transitions(all), 0);
@@ -27,7 +27,7 @@ TEST_F(InterlockTest, TipOnTheToleranceEdgeDoesNotFlipEnable) {
 
 TEST_F(InterlockTest, OutsideTheToleranceForTheDwellDisables) {
   arm();
-  const Eigen::Vector3d edge = bolt_pos(idx("B1")) + Eigen::Vector3d(0.0, 0.014, 0.0);
+  const Vec3 edge = bolt_pos(idx("B1")) + Vec3(0.0, 0.014, 0.0);
   track(at_point(edge)); // outside 12 mm, inside 1.5 × 12 = 18 mm
   for (int i = 0; i < 9; ++i) {
     track(at_point(edge));
@@ -45,7 +45,7 @@ TEST_F(InterlockTest, OutsideTheToleranceForTheDwellDisables) {
 
 TEST_F(InterlockTest, BeyondTheWidenedShapeDisablesAtOnce) {
   arm();
-  track(at_point(bolt_pos(idx("B1")) + Eigen::Vector3d(0.0, 0.019, 0.0)));
+  track(at_point(bolt_pos(idx("B1")) + Vec3(0.0, 0.019, 0.0)));
   EXPECT_FALSE(il.command().enable);
   EXPECT_EQ(il.status().reason, DisableReason::NotAtDueBolt);
 }
@@ -209,7 +209,7 @@ TEST_F(InterlockTest, NoBlockedAtTheBoltJustFastenedWhileTheTipIsStillThere) {
   arm();
   rundown(true); // B1 OK, B2 due
   for (int i = 0; i < 30; ++i) {
-    TrackState s = at_point(bolt_pos(idx("B1")) + Eigen::Vector3d(0.0, (i % 3) * 0.006, 0.0));
+    TrackState s = at_point(bolt_pos(idx("B1")) + Vec3(0.0, (i % 3) * 0.006, 0.0));
     track(s); // the estimate swings out and back as the rundown's vibration ends
     EXPECT_EQ(count(EventKind::Blocked), 0) << i;
   }

@@ -72,7 +72,7 @@ const std::vector<Removal>& removals() {
       {"no cycle", [](InterlockTest& t) { t.command(OperatorCommand::CycleStop); },
        DisableReason::NoCycle},
       {"tip outside", // beyond the 12 mm sphere and its 1.5 × enable hysteresis
-       [](InterlockTest& t) { t.track(t.at_point(t.bolt_pos(0) + Eigen::Vector3d(0.0185, 0, 0))); },
+       [](InterlockTest& t) { t.track(t.at_point(t.bolt_pos(0) + Vec3(0.0185, 0, 0))); },
        DisableReason::NotAtDueBolt},
       {"angle outside",
        [](InterlockTest& t) {
@@ -231,7 +231,7 @@ TEST_F(InterlockTest, AngleLimitIsTheBoltsAngleTolerance) {
   }
   EXPECT_FALSE(il.command().enable);
   EXPECT_EQ(il.status().reason, DisableReason::AngleOutOfTolerance);
-  s.tool_axis = -tilted(0.0); // pointing away from the bolt
+  s.tool_axis = -1.0 * tilted(0.0); // pointing away from the bolt
   track(s);
   EXPECT_FALSE(il.command().enable);
 }

@@ -48,21 +48,21 @@ public: // the parameterised removals drive the fixture from outside
 
   static BoltIndex idx(const char* id) { return static_cast<BoltIndex>(id[1] - '1'); }
 
-  Eigen::Vector3d bolt_pos(BoltIndex b) const {
+  Vec3 bolt_pos(BoltIndex b) const {
     const auto& p = station.bolts[static_cast<std::size_t>(b)].position;
     return {p[0], p[1], p[2]};
   }
 
   TrackState at(BoltIndex b) const { return at_point(bolt_pos(b)); }
-  TrackState at_point(const Eigen::Vector3d& tip) const {
+  TrackState at_point(const Vec3& tip) const {
     TrackState s;
     s.tip = tip;
-    s.tool_axis = Eigen::Vector3d(0, 0, 1);
+    s.tool_axis = Vec3(0, 0, 1);
     s.tip_sigma = 0.003;
     s.valid = true;
     return s;
   }
-  TrackState away() const { return at_point(Eigen::Vector3d(0.05, 0.2, 0.1)); }
+  TrackState away() const { return at_point(Vec3(0.05, 0.2, 0.1)); }
 
   LinkTimes links() {
     if (imu_fresh) {
@@ -183,7 +183,7 @@ public: // the parameterised removals drive the fixture from outside
 };
 
 /// Axis tilted by `deg` from +z about x.
-inline Eigen::Vector3d tilted(double deg) {
+inline Vec3 tilted(double deg) {
   const double a = deg * std::numbers::pi / 180.0;
   return {0.0, -std::sin(a), std::cos(a)};
 }

@@ -18,7 +18,7 @@ TEST_F(InterlockTest, OutOfSequenceBoltIsBlockedOncePerVisit) {
   EXPECT_FALSE(il.command().enable);
   EXPECT_EQ(il.status().bolt_at, idx("B3"));
   // Staying (and wobbling a little, inside the exit margin) is the same visit.
-  track(at_point(bolt_pos(idx("B3")) + Eigen::Vector3d(0.013, 0, 0)));
+  track(at_point(bolt_pos(idx("B3")) + Vec3(0.013, 0, 0)));
   track(at(idx("B3")));
   EXPECT_EQ(count(EventKind::Blocked), 0);
   // A bolt not in the sequence at all is blocked too.

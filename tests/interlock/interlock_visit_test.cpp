@@ -8,8 +8,8 @@ namespace fastrack::interlock::testing {
 namespace {
 
 /// Tip `d` metres from bolt b along +x (the sphere's radius is 12 mm).
-Eigen::Vector3d off(const InterlockTest& t, BoltIndex b, double d) {
-  return t.bolt_pos(b) + Eigen::Vector3d(d, 0, 0);
+Vec3 off(const InterlockTest& t, BoltIndex b, double d) {
+  return t.bolt_pos(b) + Vec3(d, 0, 0);
 }
 
 class VisitTest : public InterlockTest {
@@ -25,7 +25,7 @@ public:
       }
     }
   }
-  TrackState fastening_at(const Eigen::Vector3d& tip) const {
+  TrackState fastening_at(const Vec3& tip) const {
     TrackState s = at_point(tip);
     s.fastening = true;
     return s;
@@ -38,10 +38,10 @@ TEST_F(VisitTest, TheEstimateSwingingBackAfterAnOkIsNoBlocked) {
   ASSERT_EQ(il.status().due_bolt, idx("B2"));
   // During the motion the tracked tip runs off (200 mm up) and comes back as it ends.
   for (int i = 0; i < 50; ++i) {
-    sample(fastening_at(bolt_pos(idx("B1")) + Eigen::Vector3d(0, 0, 0.004 * i)));
+    sample(fastening_at(bolt_pos(idx("B1")) + Vec3(0, 0, 0.004 * i)));
   }
   for (int i = 0; i < 30; ++i) { // fastening over, the estimate still out: 300 ms
-    sample(at_point(bolt_pos(idx("B1")) + Eigen::Vector3d(0, 0, 0.2 - 0.006 * i)));
+    sample(at_point(bolt_pos(idx("B1")) + Vec3(0, 0, 0.2 - 0.006 * i)));
   }
   for (int i = 0; i < 20; ++i) {
     sample(at(idx("B1")));
@@ -160,11 +160,11 @@ TEST(InterlockHysteresis, MarginIsHalfTheSmallestGapAtMost) {
   p.config = s.interlock;
   Interlock il(s, p);
   TimeNs now = 1'000'000'000;
-  const auto feed = [&](const Eigen::Vector3d& tip) {
+  const auto feed = [&](const Vec3& tip) {
     now += kStep;
     TrackState st;
     st.tip = tip;
-    st.tool_axis = Eigen::Vector3d(0, 0, 1);
+    st.tool_axis = Vec3(0, 0, 1);
     st.tip_sigma = 0.003;
     st.valid = true;
     il.update_track(st, now, LinkTimes{now, now, now});
@@ -173,7 +173,7 @@ TEST(InterlockHysteresis, MarginIsHalfTheSmallestGapAtMost) {
     ready.ready = true;
     il.update_tool_status(ready);
   };
-  feed(Eigen::Vector3d(0, 0.2, 0.1));
+  feed(Vec3(0, 0.2, 0.1));
   now += kStep;
   il.update_command(OperatorCommand::CycleStart, now);
   PsetReadback r;
@@ -185,11 +185,11 @@ TEST(InterlockHysteresis, MarginIsHalfTheSmallestGapAtMost) {
   r.pset_active = r.pset;
   r.torque_readback_cnm = r.torque_cnm;
   il.update_pset_readback(r);
-  feed(Eigen::Vector3d(-0.005, 0, 0));
+  feed(Vec3(-0.005, 0, 0));
   ASSERT_TRUE(il.command().enable);
-  feed(Eigen::Vector3d(-0.0145, 0, 0)); // away from B2, within 12 + 3 mm: held (dwell)
+  feed(Vec3(-0.0145, 0, 0)); // away from B2, within 12 + 3 mm: held (dwell)
   EXPECT_TRUE(il.command().enable);
-  feed(Eigen::Vector3d(-0.0155, 0, 0)); // beyond the widened shape: off at once
+  feed(Vec3(-0.0155, 0, 0)); // beyond the widened shape: off at once
   EXPECT_FALSE(il.command().enable);
 }
 

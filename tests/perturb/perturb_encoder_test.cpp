@@ -56,7 +56,7 @@ TEST(PerturbEncoder, PositionsMoveByTheRecordedModel) {
   double largest = 0.0;
   for (std::size_t i = 0; i < after.size(); ++i) {
     ASSERT_EQ(after[i].t, before[i].t);
-    const Eigen::Vector3d d = after[i].p - before[i].p;
+    const Eigen::Vector3d d = to_eigen(after[i].p) - to_eigen(before[i].p);
     const double t = static_cast<double>(after[i].t - origin) * 1e-9;
     Eigen::Vector3d model;
     for (int k = 0; k < 3; ++k) {

@@ -109,11 +109,16 @@ TEST(PerturbTaps, AppearWhereTheRecordSaysAndNowhereElse) {
       continue;
     }
     for (int k = 0; k < 3; ++k) {
-      const double want = clipped(a.accel[k] / kG, tap.peak_g * tap.direction[k], 5.0) * kG;
-      EXPECT_NEAR(b.accel[k], want, 1e-5 * kG) << "tap at sample " << tap.sample << " axis " << k;
+      const double want =
+          clipped(a.accel[static_cast<std::size_t>(k)] / kG, tap.peak_g * tap.direction[k], 5.0) *
+          kG;
+      EXPECT_NEAR(b.accel[static_cast<std::size_t>(k)], want, 1e-5 * kG)
+          << "tap at sample " << tap.sample << " axis " << k;
       const double want_rate =
-          clipped(a.gyro[k], tap.gyro_peak_dps * tap.gyro_direction[k] * kRad, 300.0 * kRad);
-      EXPECT_NEAR(b.gyro[k], want_rate, 1e-6) << "tap at sample " << tap.sample << " axis " << k;
+          clipped(a.gyro[static_cast<std::size_t>(k)],
+                  tap.gyro_peak_dps * tap.gyro_direction[k] * kRad, 300.0 * kRad);
+      EXPECT_NEAR(b.gyro[static_cast<std::size_t>(k)], want_rate, 1e-6)
+          << "tap at sample " << tap.sample << " axis " << k;
     }
   }
   // Only imu.log is touched.
@@ -157,10 +162,14 @@ TEST(PerturbTaps, AreCutAtTheSensorRange) {
   const std::vector<ImuSample> after = imu_samples(dir / "out");
   for (std::size_t i = 0; i < after.size(); ++i) {
     for (int k = 0; k < 3; ++k) {
-      const double limit = std::max(5.0 * kG, std::abs(before[i].accel[k]));
-      EXPECT_LE(std::abs(after[i].accel[k]), limit * (1.0 + 1e-7)) << "sample " << i;
-      const double rate_limit = std::max(300.0 * kRad, std::abs(before[i].gyro[k]));
-      EXPECT_LE(std::abs(after[i].gyro[k]), rate_limit * (1.0 + 1e-7)) << "sample " << i;
+      const double limit =
+          std::max(5.0 * kG, std::abs(before[i].accel[static_cast<std::size_t>(k)]));
+      EXPECT_LE(std::abs(after[i].accel[static_cast<std::size_t>(k)]), limit * (1.0 + 1e-7))
+          << "sample " << i;
+      const double rate_limit =
+          std::max(300.0 * kRad, std::abs(before[i].gyro[static_cast<std::size_t>(k)]));
+      EXPECT_LE(std::abs(after[i].gyro[static_cast<std::size_t>(k)]), rate_limit * (1.0 + 1e-7))
+          << "sample " << i;
     }
   }
   std::uint64_t per_tap = 0;

@@ -1,10 +1,12 @@
 // BalancerAssembler: boot-up, NMT state, SYNC/TPDO2 pairing and the validity rules.
 #include <fastrack/protocol/balancer.hpp>
+#include <fastrack/testsupport/vec3_approx.hpp>
 
 #include <gtest/gtest.h>
 
 namespace fp = fastrack::protocol;
 using fastrack::TimeNs;
+using fastrack::Vec3;
 using Status = fp::Validity::Status;
 
 namespace {
@@ -18,7 +20,7 @@ public:
 
   static fp::BalancerGeometry geometry() {
     fp::BalancerGeometry g;
-    g.pivot = Eigen::Vector3d(0, 0, 2);
+    g.pivot = Vec3(0, 0, 2);
     return g;
   }
 
@@ -71,7 +73,7 @@ TEST(BalancerAssembler, ThreeTpdo2AfterOneSyncMakeAPositionAtTheSyncTime) {
   EXPECT_EQ(p->t, 10 * kMs);
   EXPECT_TRUE(p->valid);
   EXPECT_EQ(p->raw_length, 1'500'000U);
-  EXPECT_TRUE(p->p.isApprox(Eigen::Vector3d(0, 0, 0.5)));
+  EXPECT_TRUE(fastrack::testsupport::is_approx(p->p, Vec3(0, 0, 0.5)));
   EXPECT_EQ(bus.assembler.check(11 * kMs).status, Status::Valid);
   EXPECT_EQ(bus.assembler.counters().positions, 1U);
 }

@@ -1,5 +1,6 @@
 // Cardan kinematics (wire.md §2) and the CANopen frame builders.
 #include <fastrack/protocol/balancer.hpp>
+#include <fastrack/testsupport/vec3_approx.hpp>
 
 #include <gtest/gtest.h>
 
@@ -8,6 +9,8 @@
 #include <random>
 
 namespace fp = fastrack::protocol;
+using fastrack::Vec3;
+using fastrack::testsupport::is_approx;
 
 TEST(Cardan, AnglesAreSignedInMinus180To180) {
   EXPECT_DOUBLE_EQ(fp::counts_to_angle(0, 65536), 0.0);
@@ -22,43 +25,41 @@ TEST(Cardan, AnglesAreSignedInMinus180To180) {
 
 TEST(Cardan, AxesFollowTheGimbal) {
   fp::BalancerGeometry g;
-  g.pivot = Eigen::Vector3d(0.1, 0.2, 2.0);
+  g.pivot = Vec3(0.1, 0.2, 2.0);
   // Zero angles: the wire hangs straight down.
-  EXPECT_TRUE(fp::cardan_position(g, 1'500'000, 0, 0).isApprox(Eigen::Vector3d(0.1, 0.2, 0.5)));
+  EXPECT_TRUE(is_approx(fp::cardan_position(g, 1'500'000, 0, 0), Vec3(0.1, 0.2, 0.5)));
   // α = +90° about X swings the wire to +Y; β = +90° about Y swings it to −X.
-  EXPECT_TRUE(
-      fp::cardan_position(g, 1'000'000, 16384, 0).isApprox(Eigen::Vector3d(0.1, 1.2, 2.0), 1e-12));
-  EXPECT_TRUE(
-      fp::cardan_position(g, 1'000'000, 0, 16384).isApprox(Eigen::Vector3d(-0.9, 0.2, 2.0), 1e-12));
+  EXPECT_TRUE(is_approx(fp::cardan_position(g, 1'000'000, 16384, 0), Vec3(0.1, 1.2, 2.0), 1e-12));
+  EXPECT_TRUE(is_approx(fp::cardan_position(g, 1'000'000, 0, 16384), Vec3(-0.9, 0.2, 2.0), 1e-12));
   g.length_offset = 0.25;
-  EXPECT_TRUE(fp::cardan_position(g, 1'000'000, 0, 0).isApprox(Eigen::Vector3d(0.1, 0.2, 0.75)));
+  EXPECT_TRUE(is_approx(fp::cardan_position(g, 1'000'000, 0, 0), Vec3(0.1, 0.2, 0.75)));
 }
 
 TEST(Cardan, MatchesABroadSample) {
   // broad/01…/can.log at 1700000000.010000 and truth.csv at .0105 (pivot from its station.toml).
   fp::BalancerGeometry g;
-  g.pivot = Eigen::Vector3d(-0.2926, -0.3895, 2.7199);
-  const Eigen::Vector3d p = fp::cardan_position(g, 0x0016D9C0, 0x0000FEBF, 0x0000FF96);
-  EXPECT_LT((p - Eigen::Vector3d(-0.277383, -0.435611, 1.223122)).norm(), 0.5e-3);
+  g.pivot = Vec3(-0.2926, -0.3895, 2.7199);
+  const Vec3 p = fp::cardan_position(g, 0x0016D9C0, 0x0000FEBF, 0x0000FF96);
+  EXPECT_LT((p - Vec3(-0.277383, -0.435611, 1.223122)).norm(), 0.5e-3);
 }
 
 TEST(Cardan, InverseRoundTripsToTheEncoderResolution) {
   fp::BalancerGeometry g;
-  g.pivot = Eigen::Vector3d(-0.3, -0.4, 2.7);
+  g.pivot = Vec3(-0.3, -0.4, 2.7);
   g.length_offset = 0.05;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < 1000; ++i) {
-    const Eigen::Vector3d p(u(rng), u(rng), 1.0 + 0.8 * u(rng));
+    const Vec3 p(u(rng), u(rng), 1.0 + 0.8 * u(rng));
     const fp::BalancerRaw raw = fp::cardan_inverse(g, p);
-    const Eigen::Vector3d q = fp::cardan_position(g, raw);
+    const Vec3 q = fp::cardan_position(g, raw);
     // 1 count of 65536 at ≤ 3.1 m is ≤ 0.3 mm per axis; 1 µm of length.
-    EXPECT_LT((q - p).norm(), 0.5e-3) << p.transpose();
+    EXPECT_LT((q - p).norm(), 0.5e-3) << p.x() << ' ' << p.y() << ' ' << p.z();
     EXPECT_EQ(fp::cardan_inverse(g, q).length_um, raw.length_um);
   }
   EXPECT_THROW(fp::cardan_inverse(g, g.pivot), std::domain_error);
   g.length_offset = 10.0; // would need a negative encoder length
-  EXPECT_THROW(fp::cardan_inverse(g, Eigen::Vector3d(0, 0, 0)), std::domain_error);
+  EXPECT_THROW(fp::cardan_inverse(g, Vec3(0, 0, 0)), std::domain_error);
 }
 
 TEST(BalancerFrames, BuildersFollowWireMd) {

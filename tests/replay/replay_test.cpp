@@ -4,6 +4,7 @@
 #include "devices_testkit.hpp"
 
 #include <fastrack/balancer/balancer_station.hpp>
+#include <fastrack/fusion/types.hpp>
 #include <fastrack/gx2/gx2_station.hpp>
 #include <fastrack/protocol/gx2.hpp>
 #include <fastrack/session/session_reader.hpp>
@@ -71,7 +72,7 @@ std::optional<Eigen::Vector3d> truth_at(const std::vector<session::TruthRow>& ro
   const auto& a = *std::prev(it);
   const auto& b = *it;
   const double w = static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
-  return (1.0 - w) * *a.position + w * *b.position;
+  return to_eigen((1.0 - w) * *a.position + w * *b.position);
 }
 
 std::size_t count_lines(const std::filesystem::path& p) {

@@ -117,7 +117,7 @@ TEST_P(BroadSession, BalancerPositionsAgreeWithTruth) {
     }
     const double span = static_cast<double>(after.t - before.t);
     const double w = span > 0 ? static_cast<double>(p.t - before.t) / span : 0.0;
-    const Eigen::Vector3d ref = (1.0 - w) * *before.position + w * *after.position;
+    const fastrack::Vec3 ref = (1.0 - w) * *before.position + w * *after.position;
     const double e = (p.p - ref).norm();
     max_error = std::max(max_error, e);
     sum_error += e;

@@ -97,7 +97,7 @@ TEST(ToolLog, WhatTheWriterWritesReadsBack) {
   EXPECT_EQ(r.tightening_id, "17");
   const auto e = to_run_event(r, [](const std::string& id) { return id == "B4" ? 3 : -1; });
   ASSERT_TRUE(e);
-  EXPECT_EQ(e->kind, fusion::ToolRunKind::Result);
+  EXPECT_EQ(e->kind, ToolRunKind::Result);
   EXPECT_EQ(e->bolt, 3);
 }
 

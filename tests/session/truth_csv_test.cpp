@@ -7,6 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+using fastrack::Quat;
+using fastrack::Vec3;
 using fastrack::session::SessionError;
 using fastrack::session::TruthReader;
 using fastrack::session::TruthRow;
@@ -70,9 +72,9 @@ TEST(TruthCsv, WriterRoundTrips) {
   const auto p = dir.path() / "truth.csv";
   TruthRow a;
   a.t = 1'700'000'000'003'500'000LL;
-  a.position = Eigen::Vector3d(0.1234567, -2.0, 3.5);
-  a.orientation = Eigen::Quaterniond(0.5, -0.5, 0.5, -0.5);
-  a.tip = Eigen::Vector3d(1, 2, 3);
+  a.position = Vec3(0.1234567, -2.0, 3.5);
+  a.orientation = Quat(0.5, -0.5, 0.5, -0.5);
+  a.tip = Vec3(1, 2, 3);
   a.state = "moving";
   TruthRow b;
   b.t = 1'700'000'000'003'500'001LL; // not a whole µs: written with 9 decimals

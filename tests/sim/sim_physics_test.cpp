@@ -6,6 +6,7 @@
 #include "sim_test_support.hpp"
 
 #include <fastrack/config/station.hpp>
+#include <fastrack/fusion/types.hpp>
 
 #include <gtest/gtest.h>
 
@@ -80,7 +81,7 @@ duration = 1.0
 
   static Eigen::Vector3d imu_point(std::size_t k) {
     const auto& r = session_->truth[k];
-    return *r.position + *r.orientation * lever_;
+    return to_eigen(*r.position) + to_eigen(*r.orientation) * lever_;
   }
 
   static TempDir* dir_;
@@ -110,7 +111,8 @@ TEST_F(IdealSession, GyroIsTheBodyRateOfTheTruthOrientation) {
     }
     // Finite difference of consecutive truth quaternions: the rate at the midpoint.
     const Eigen::Vector3d w_truth =
-        rotation_vector(t[k].orientation->conjugate() * *t[k + 1].orientation) / kH;
+        rotation_vector(to_eigen(*t[k].orientation).conjugate() * to_eigen(*t[k + 1].orientation)) /
+        kH;
     const Eigen::Vector3d w_imu = mounting_ * (0.5 * (imu[k].gyro + imu[k + 1].gyro));
     residual += (w_truth - w_imu).squaredNorm();
     signal += w_imu.squaredNorm();
@@ -139,7 +141,7 @@ TEST_F(IdealSession, AccelerometerIsTheSpecificForceAtTheLeverArm) {
     }
     const Eigen::Vector3d a =
         (imu_point(k + 1) - 2.0 * imu_point(k) + imu_point(k - 1)) / (kH * kH);
-    const Eigen::Quaterniond q_imu = *t[k].orientation * mounting_;
+    const Eigen::Quaterniond q_imu = to_eigen(*t[k].orientation) * mounting_;
     const Eigen::Vector3d f_truth = q_imu.conjugate() * (a + up);
     residual += (f_truth - imu[k].accel).squaredNorm();
     signal += imu[k].accel.squaredNorm();
@@ -235,7 +237,7 @@ TEST_F(IdealSession, StrapdownFromTheTrueStateReproducesTheTruePose) {
   int moving_starts = 0;
   for (const std::size_t k0 : starts) {
     Nav s;
-    s.q = *t[k0].orientation * mounting_;
+    s.q = to_eigen(*t[k0].orientation) * mounting_;
     s.p = imu_point(k0);
     // A still tool has no velocity; elsewhere a fourth-order central difference of
     // the truth gives it.
@@ -254,9 +256,9 @@ TEST_F(IdealSession, StrapdownFromTheTrueStateReproducesTheTruePose) {
       s = rk4(s, imu, k, gravity_);
       const Eigen::Quaterniond q_tool = s.q * mounting_.conjugate();
       const Eigen::Vector3d p_tool = s.p - q_tool * lever_;
-      max_p = std::max(max_p, (p_tool - *t[k + 1].position).norm());
-      max_deg = std::max(max_deg,
-                         q_tool.angularDistance(*t[k + 1].orientation) * 180.0 / std::numbers::pi);
+      max_p = std::max(max_p, (p_tool - to_eigen(*t[k + 1].position)).norm());
+      max_deg = std::max(max_deg, q_tool.angularDistance(to_eigen(*t[k + 1].orientation)) * 180.0 /
+                                      std::numbers::pi);
     }
     if (max_p > 0.15e-3 || v0 > 0.5) {
       std::cout << "strapdown from t=" << (static_cast<double>(k0) * kH) << " s (" << t[k0].state

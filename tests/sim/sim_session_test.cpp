@@ -4,6 +4,7 @@
 #include "sim_test_support.hpp"
 
 #include <fastrack/config/station.hpp>
+#include <fastrack/fusion/types.hpp>
 #include <fastrack/protocol/gx2.hpp>
 #include <fastrack/session/can_log.hpp>
 #include <fastrack/session/imu_log.hpp>
@@ -217,7 +218,7 @@ TEST(SimSession, TruthLabelsTheInterlockDecisionOfEveryAttempt) {
     const auto& b = station.bolts[static_cast<std::size_t>(station.bolt_index(row.bolt))];
     EXPECT_LT((*row.tip - Eigen::Vector3d(b.position[0], b.position[1], b.position[2])).norm(),
               2e-6);
-    const Eigen::Vector3d z = *row.orientation * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d z = to_eigen(*row.orientation) * Eigen::Vector3d::UnitZ();
     EXPECT_LT((z - Eigen::Vector3d(b.axis[0], b.axis[1], b.axis[2])).norm(), 1e-6);
   }
   EXPECT_EQ(states, (std::set<std::string>{"holder", "moving", "stationary", "fastening", "freerun",
@@ -418,15 +419,15 @@ Eigen::Vector3d truth_at(const std::vector<session::TruthRow>& truth, TimeNs t) 
   const auto it = std::lower_bound(truth.begin(), truth.end(), t,
                                    [](const session::TruthRow& r, TimeNs v) { return r.t < v; });
   if (it == truth.begin()) {
-    return *it->position;
+    return to_eigen(*it->position);
   }
   if (it == truth.end()) {
-    return *truth.back().position;
+    return to_eigen(*truth.back().position);
   }
   const auto& b = *it;
   const auto& a = *(it - 1);
   const double u = static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
-  return (1.0 - u) * *a.position + u * *b.position;
+  return to_eigen((1.0 - u) * *a.position + u * *b.position);
 }
 
 struct EncoderFigures {

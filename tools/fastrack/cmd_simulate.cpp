@@ -2,7 +2,7 @@
 // scenario, deterministic per seed.
 #include "subcommand.hpp"
 
-#include <fastrack/fusion/units.hpp>
+#include <fastrack/core/units.hpp>
 #include <fastrack/sim/session_simulator.hpp>
 
 #include <cmath>

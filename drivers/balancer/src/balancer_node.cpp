@@ -1,5 +1,5 @@
 #include <fastrack/balancer/balancer_node.hpp>
-#include <fastrack/protocol/host_clock.hpp>
+#include <fastrack/core/host_clock.hpp>
 
 #include <boost/asio/post.hpp>
 

@@ -1,6 +1,6 @@
 // The transport-independent core of a CAN endpoint: one message = one struct can_frame.
 #include <fastrack/balancer/can_endpoint.hpp>
-#include <fastrack/protocol/host_clock.hpp>
+#include <fastrack/core/host_clock.hpp>
 
 #include <boost/asio/error.hpp>
 

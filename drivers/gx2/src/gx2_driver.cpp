@@ -1,6 +1,6 @@
+#include <fastrack/core/host_clock.hpp>
 #include <fastrack/gx2/gx2_driver.hpp>
 #include <fastrack/gx2/serial_line.hpp>
-#include <fastrack/protocol/host_clock.hpp>
 
 #include <boost/asio/write.hpp>
 #include <boost/system/system_error.hpp>

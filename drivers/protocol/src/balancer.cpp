@@ -31,19 +31,19 @@ std::uint32_t angle_to_counts(double angle_rad, std::uint32_t counts_per_rev) {
   return static_cast<std::uint32_t>(((c % cpr) + cpr) % cpr);
 }
 
-Eigen::Vector3d cardan_position(const BalancerGeometry& geometry, std::uint32_t length_um,
-                                std::uint32_t alpha_counts, std::uint32_t beta_counts) {
+Vec3 cardan_position(const BalancerGeometry& geometry, std::uint32_t length_um,
+                     std::uint32_t alpha_counts, std::uint32_t beta_counts) {
   const double alpha = counts_to_angle(alpha_counts, geometry.counts_per_rev);
   const double beta = counts_to_angle(beta_counts, geometry.counts_per_rev);
   const double length = static_cast<double>(length_um) * 1e-6 + geometry.length_offset;
   // wire.md §2: outer axis X by α, inner axis Y by β.
-  const Eigen::Vector3d d(-std::sin(beta), std::sin(alpha) * std::cos(beta),
-                          -std::cos(alpha) * std::cos(beta));
+  const Vec3 d(-std::sin(beta), std::sin(alpha) * std::cos(beta),
+               -std::cos(alpha) * std::cos(beta));
   return geometry.pivot + length * d;
 }
 
-BalancerRaw cardan_inverse(const BalancerGeometry& geometry, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d v = p - geometry.pivot;
+BalancerRaw cardan_inverse(const BalancerGeometry& geometry, const Vec3& p) {
+  const Vec3 v = p - geometry.pivot;
   const double r = v.norm();
   if (!(r > 1e-9)) {
     throw std::domain_error("cardan_inverse: point at the pivot has no wire direction");
@@ -53,7 +53,7 @@ BalancerRaw cardan_inverse(const BalancerGeometry& geometry, const Eigen::Vector
   if (!(length_um >= 0.0) || length_um > 4294967295.0) {
     throw std::domain_error("cardan_inverse: wire length out of the encoder's range");
   }
-  const Eigen::Vector3d d = v / r;
+  const Vec3 d = (1.0 / r) * v;
   const double beta = std::asin(std::clamp(-d.x(), -1.0, 1.0));
   const double alpha = std::atan2(d.y(), -d.z());
   BalancerRaw raw;

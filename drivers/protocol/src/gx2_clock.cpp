@@ -39,16 +39,15 @@ ImuSample to_imu_sample(const Gx2Sample& sample, std::uint64_t unwrapped_ticks, 
   out.arrival = arrival;
   out.device_ticks = unwrapped_ticks;
   out.seq = seq;
-  for (Eigen::Index i = 0; i < 3; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    out.accel[i] = static_cast<double>(sample.accel_g[k]) * kMetresPerSecond2PerG;
-    out.gyro[i] = static_cast<double>(sample.rate_rads[k]);
-    out.mag[i] = static_cast<double>(sample.mag_gauss[k]);
+  for (std::size_t k = 0; k < 3; ++k) {
+    out.accel[k] = static_cast<double>(sample.accel_g[k]) * kMetresPerSecond2PerG;
+    out.gyro[k] = static_cast<double>(sample.rate_rads[k]);
+    out.mag[k] = static_cast<double>(sample.mag_gauss[k]);
   }
   out.has_mag = sample.command == AccelRateMag && std::isfinite(out.mag.x()) &&
                 std::isfinite(out.mag.y()) && std::isfinite(out.mag.z());
   if (!out.has_mag) {
-    out.mag.setZero();
+    out.mag = Vec3{};
   }
   return out;
 }

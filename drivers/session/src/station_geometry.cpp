@@ -1,4 +1,4 @@
-// config::Station (m, ms) -> protocol::BalancerGeometry (Eigen, ns).
+// config::Station (m, ms) -> protocol::BalancerGeometry (seam vectors, ns).
 #include <fastrack/session/session_error.hpp>
 #include <fastrack/session/station_geometry.hpp>
 
@@ -25,7 +25,7 @@ protocol::BalancerGeometry balancer_geometry(const config::Station& station) {
   g.node_length = node_id(station, b.node_length, "length");
   g.node_alpha = node_id(station, b.node_alpha, "alpha");
   g.node_beta = node_id(station, b.node_beta, "beta");
-  g.pivot = Eigen::Vector3d(b.pivot[0], b.pivot[1], b.pivot[2]);
+  g.pivot = Vec3(b.pivot[0], b.pivot[1], b.pivot[2]);
   g.length_offset = b.length_offset;
   if (b.counts_per_rev < 2) {
     throw SessionError(station.source, 0, "balancer.counts_per_rev must be at least 2");

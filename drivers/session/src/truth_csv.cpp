@@ -188,14 +188,14 @@ bool TruthReader::next(TruthRow& row) {
     row.orientation.reset();
     row.tip.reset();
     if (p.group(f, 1, 3)) {
-      row.position = Eigen::Vector3d(p.number(f[1], 1), p.number(f[2], 2), p.number(f[3], 3));
+      row.position = Vec3(p.number(f[1], 1), p.number(f[2], 2), p.number(f[3], 3));
     }
     if (p.group(f, 4, 4)) {
-      row.orientation = Eigen::Quaterniond(p.number(f[4], 4), p.number(f[5], 5), p.number(f[6], 6),
-                                           p.number(f[7], 7));
+      row.orientation =
+          Quat(p.number(f[4], 4), p.number(f[5], 5), p.number(f[6], 6), p.number(f[7], 7));
     }
     if (p.group(f, 8, 3)) {
-      row.tip = Eigen::Vector3d(p.number(f[8], 8), p.number(f[9], 9), p.number(f[10], 10));
+      row.tip = Vec3(p.number(f[8], 8), p.number(f[9], 9), p.number(f[10], 10));
     }
     if (!is_truth_state(f[11].text)) {
       p.fail(f[11], 11,
@@ -251,8 +251,8 @@ void TruthWriter::write(const TruthRow& row) {
   }
   line_.clear();
   append_time(line_, row.t);
-  const auto vec = [this](const std::optional<Eigen::Vector3d>& v) {
-    for (int i = 0; i < 3; ++i) {
+  const auto vec = [this](const std::optional<Vec3>& v) {
+    for (std::size_t i = 0; i < 3; ++i) {
       line_.push_back(',');
       if (v) {
         append_number(line_, (*v)[i], 6);

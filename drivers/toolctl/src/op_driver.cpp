@@ -1,6 +1,6 @@
 #include "op_driver.hpp"
 
-#include <fastrack/protocol/host_clock.hpp>
+#include <fastrack/core/host_clock.hpp>
 #include <fastrack/toolctl/register_map.hpp>
 
 #include <algorithm>

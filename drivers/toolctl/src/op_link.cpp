@@ -1,6 +1,6 @@
 #include "op_link.hpp"
 
-#include <fastrack/protocol/host_clock.hpp>
+#include <fastrack/core/host_clock.hpp>
 
 #include <algorithm>
 #include <array>

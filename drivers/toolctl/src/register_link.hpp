@@ -3,7 +3,7 @@
 // every successful one stamps the link's last good exchange.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/time.hpp>
 #include <fastrack/toolctl/endpoint.hpp>
 #include <fastrack/toolctl/modbus_context.hpp>
 

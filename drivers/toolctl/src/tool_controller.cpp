@@ -4,7 +4,7 @@
 #include "tool_backend.hpp"
 #include "tool_session.hpp"
 
-#include <fastrack/protocol/host_clock.hpp>
+#include <fastrack/core/host_clock.hpp>
 #include <fastrack/toolctl/register_map.hpp>
 #include <fastrack/toolctl/tool_controller.hpp>
 

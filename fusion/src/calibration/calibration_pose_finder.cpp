@@ -45,11 +45,11 @@ std::size_t CalibrationPoseFinder::still_samples() const {
 bool CalibrationPoseFinder::window_still() const {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < window_.size(); ++i) {
-    mean += window_[i].accel;
+    mean += to_eigen(window_[i].accel);
   }
   mean /= static_cast<double>(window_.size());
   for (std::size_t i = 0; i < window_.size(); ++i) {
-    if ((window_[i].accel - mean).cwiseAbs().maxCoeff() >= params_.accel_noise) {
+    if ((to_eigen(window_[i].accel) - mean).cwiseAbs().maxCoeff() >= params_.accel_noise) {
       return false;
     }
     if (params_.gyro_max > 0.0 && window_[i].gyro.norm() >= params_.gyro_max) {
@@ -62,10 +62,11 @@ bool CalibrationPoseFinder::window_still() const {
 void CalibrationPoseFinder::update(const ImuSample& sample) {
   window_.push(sample);
   // Cheap pre-check on the newest sample so a moving sensor costs one comparison.
-  const bool newest_quiet = params_.gyro_max <= 0.0 || sample.gyro.norm() < params_.gyro_max;
+  const bool newest_quiet =
+      params_.gyro_max <= 0.0 || to_eigen(sample.gyro).norm() < params_.gyro_max;
   if (newest_quiet && still_run_ > 0 && state_.open.samples > 0) {
     const Eigen::Vector3d mean = state_.sum_accel / static_cast<double>(state_.open.samples);
-    if ((sample.accel - mean).cwiseAbs().maxCoeff() < params_.accel_noise) {
+    if ((to_eigen(sample.accel) - mean).cwiseAbs().maxCoeff() < params_.accel_noise) {
       ++still_run_;
     } else {
       still_run_ = 0;
@@ -83,14 +84,14 @@ void CalibrationPoseFinder::update(const ImuSample& sample) {
       state_.sum_accel.setZero();
       state_.sum_gyro.setZero();
       for (std::size_t i = 0; i < window_.size(); ++i) {
-        state_.sum_accel += window_[i].accel;
-        state_.sum_gyro += window_[i].gyro;
+        state_.sum_accel += to_eigen(window_[i].accel);
+        state_.sum_gyro += to_eigen(window_[i].gyro);
       }
       state_.open.samples = window_.size();
       state_.open.t_begin = window_[0].t;
     } else {
-      state_.sum_accel += sample.accel;
-      state_.sum_gyro += sample.gyro;
+      state_.sum_accel += to_eigen(sample.accel);
+      state_.sum_gyro += to_eigen(sample.gyro);
       ++state_.open.samples;
     }
     state_.open.t_end = sample.t;
@@ -100,10 +101,10 @@ void CalibrationPoseFinder::update(const ImuSample& sample) {
   if (!state_.in_pose) {
     // Track the running mean of the candidate stretch for still_samples().
     if (still_run_ <= 1) {
-      state_.sum_accel = sample.accel;
+      state_.sum_accel = to_eigen(sample.accel);
       state_.open.samples = 1;
     } else {
-      state_.sum_accel += sample.accel;
+      state_.sum_accel += to_eigen(sample.accel);
       ++state_.open.samples;
     }
   }

@@ -1,29 +1,9 @@
-// Gyro bias (Rules 6-1..6-3) and the Appendix B gain/sensitivity method.
+// The Appendix B gain/sensitivity method.
 #include <fastrack/fusion/calibration/gyro_calibration.hpp>
 
 #include <cmath>
 
 namespace fastrack::fusion {
-
-Eigen::Vector3d GyroBiasEstimator::update(TimeNs t, const Eigen::Vector3d& gyro) {
-  if (!state_.started) {
-    state_.started = true;
-    state_.t_start = t;
-  }
-  if (!state_.done) {
-    if (seconds(t - state_.t_start) < params_.duration_s) {
-      state_.sum += gyro; // Rule 6-1: sum, output zero
-      ++state_.count;
-      return Eigen::Vector3d::Zero();
-    }
-    // Rule 6-2: the mean of the first second is the bias.
-    if (state_.count > 0) {
-      state_.bias = state_.sum / static_cast<double>(state_.count);
-    }
-    state_.done = true;
-  }
-  return gyro - state_.bias; // Rule 6-3
-}
 
 Eigen::Vector3d gyro_acceleration_sensitivity(const Eigen::Vector3d& accel_1,
                                               const Eigen::Vector3d& gyro_1,

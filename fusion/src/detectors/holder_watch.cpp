@@ -38,7 +38,7 @@ void HolderWatch::reset() {
 }
 
 bool HolderWatch::seating_conditions(const HolderInputs& in, HolderResult& pose) const {
-  if (!detector_ || !in.stationary || !in.have_position) {
+  if (!detector_ || !in.stationary || (!in.have_position && params_.need_position)) {
     return false;
   }
   // Rule 4-3 (holder): the tilt of the seat, and φ from the horizontal force (4-29).
@@ -55,7 +55,7 @@ bool HolderWatch::seating_conditions(const HolderInputs& in, HolderResult& pose)
   // The tip the tracked point gives in that pose, tip = P + C·L (5-1): independent of
   // the tracker's own heading, which is what the holder is there to repair.
   const Eigen::Vector3d tip = in.position + q * tip_offset_;
-  if ((tip - holder_tip_).norm() > params_.radius_m) {
+  if (in.have_position && (tip - holder_tip_).norm() > params_.radius_m) {
     return false;
   }
   pose = h;
@@ -65,18 +65,19 @@ bool HolderWatch::seating_conditions(const HolderInputs& in, HolderResult& pose)
 }
 
 bool HolderWatch::leaving(const HolderInputs& in, double dt) {
-  if (!in.have_position) {
+  if (in.have_position) {
+    const Eigen::Vector3d tip = in.position + state_.pose.orientation * tip_offset_;
+    if ((tip - holder_tip_).norm() > params_.radius_m) {
+      return true;
+    }
+    if ((in.position - state_.rest_position).cwiseAbs().maxCoeff() > params_.leave_distance_m) {
+      return true; // lifted: faster than the balancer's slow error moves the average
+    }
+    state_.rest_position +=
+        std::min(1.0, dt / params_.rest_average_s) * (in.position - state_.rest_position);
+  } else if (params_.need_position) {
     return true; // no balancer, no claim about where the tool is
   }
-  const Eigen::Vector3d tip = in.position + state_.pose.orientation * tip_offset_;
-  if ((tip - holder_tip_).norm() > params_.radius_m) {
-    return true;
-  }
-  if ((in.position - state_.rest_position).cwiseAbs().maxCoeff() > params_.leave_distance_m) {
-    return true; // lifted: faster than the balancer's slow error moves the average
-  }
-  state_.rest_position +=
-      std::min(1.0, dt / params_.rest_average_s) * (in.position - state_.rest_position);
   // Motion: the tracker's stationary state lags by its still time; this does not.
   return in.rate.cwiseAbs().maxCoeff() > params_.leave_rate ||
          (in.force - state_.seated_force).cwiseAbs().maxCoeff() > params_.leave_force;

@@ -12,7 +12,7 @@ HolderInputs kfpf_holder_inputs(const KfPfState& st, const Eigen::Vector3d& rate
   HolderInputs in;
   in.t = t;
   in.stationary = st.stationary;
-  in.mean_force = st.quiet_accel_mean;
+  in.mean_force = st.rest.mean_accel();
   in.force = force;
   in.rate = rate;
   in.have_position = st.have_position;

@@ -39,15 +39,15 @@ void Ekf::reset(const TrackerInit& init) {
     init_.position = station_.holder->tip - station_.holder->orientation * station_.tip_offset;
   }
   st_ = EkfState();
+  st_.initial_rest = InitialRestEstimator(InitialRestParams{params_.bias_time_s, false});
   holder_.reset();
   out_ = TrackState{};
-  out_.orientation = init_.orientation;
+  out_.orientation = to_quat(init_.orientation);
 }
 
 void Ekf::initialise() {
-  const double count = static_cast<double>(std::max(1L, st_.rest_samples));
-  st_.gyro_bias = st_.gyro_sum / count;
-  const Eigen::Vector3d mean_force = st_.accel_sum / count;
+  st_.gyro_bias = st_.initial_rest.bias();
+  const Eigen::Vector3d mean_force = st_.initial_rest.mean_force();
   const bool unknown = init_.mode == InitMode::Unknown;
   st_.q = unknown ? tilt_and_yaw(mean_force, 0.0) : init_.orientation;
   st_.p = st_.have_position ? st_.last_position : init_.position.value_or(Eigen::Vector3d::Zero());
@@ -71,8 +71,8 @@ void Ekf::initialise() {
 }
 
 void Ekf::update_imu(const ImuSample& sample) {
-  const Eigen::Vector3d gyro = station_.imu_to_tool * sample.gyro;
-  Eigen::Vector3d force = station_.imu_to_tool * sample.accel;
+  const Eigen::Vector3d gyro = station_.imu_to_tool * to_eigen(sample.gyro);
+  Eigen::Vector3d force = station_.imu_to_tool * to_eigen(sample.accel);
   double dt = 0.0;
   if (!st_.have_imu) {
     st_.t_first = sample.t;
@@ -82,10 +82,7 @@ void Ekf::update_imu(const ImuSample& sample) {
   st_.have_imu = true;
   st_.t_imu = sample.t;
   if (!st_.initialised) {
-    if (seconds(sample.t - st_.t_first) < params_.bias_time_s) {
-      st_.gyro_sum += gyro;
-      st_.accel_sum += force;
-      ++st_.rest_samples;
+    if (st_.initial_rest.update(sample.t, gyro, force)) {
       publish(sample.t);
       return;
     }
@@ -137,7 +134,7 @@ void Ekf::update_position(const PositionSample& sample) {
     return;
   }
   st_.have_position = true;
-  st_.last_position = sample.p;
+  st_.last_position = to_eigen(sample.p);
   if (!st_.initialised) {
     return;
   }
@@ -145,7 +142,7 @@ void Ekf::update_position(const PositionSample& sample) {
   const double r = params_.position_noise_m * params_.position_noise_m;
   const Eigen::Matrix3d s = st_.cov.block<3, 3>(0, 0) + r * Eigen::Matrix3d::Identity();
   const Eigen::Matrix<double, 15, 3> k = st_.cov.block<15, 3>(0, 0) * s.inverse();
-  const Eigen::Vector3d innovation = sample.p - st_.p;
+  const Eigen::Vector3d innovation = to_eigen(sample.p) - st_.p;
   Eigen::Matrix<double, 15, 1> dx = k * innovation;
   if (!params_.estimate_accel_bias) {
     dx.segment<3>(12).setZero();
@@ -167,15 +164,11 @@ void Ekf::publish(TimeNs t) {
   if (!st_.initialised) {
     out_.valid = false;
     if (st_.have_position) {
-      out_.position = st_.last_position;
-      out_.tip = out_.position + out_.orientation * station_.tip_offset;
+      set_pose(out_, to_eigen(out_.orientation), st_.last_position, station_.tip_offset);
     }
     return;
   }
-  out_.orientation = st_.q;
-  out_.position = st_.p;
-  out_.tip = st_.p + st_.q * station_.tip_offset;
-  out_.tool_axis = st_.q * Eigen::Vector3d::UnitZ();
+  set_pose(out_, st_.q, st_.p, station_.tip_offset);
   out_.tip_sigma = std::sqrt(st_.cov.block<3, 3>(0, 0).trace());
   out_.valid = init_.mode != InitMode::Unknown || st_.cov(8, 8) < 0.1;
 }

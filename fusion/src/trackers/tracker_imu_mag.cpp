@@ -36,12 +36,13 @@ ImuMagTracker::ImuMagTracker(const StationModel& station, const ImuMagParams& pa
     , stationary_(params_.stationary)
     , fastening_(params_.fastening)
     , fastening_mag_(params_.fastening_mag)
-    , gyro_bias_(GyroBiasParams{params_.gyro_bias_s})
+    , initial_rest_(InitialRestParams{params_.gyro_bias_s})
     , recent_accel_(samples_in(params_.departure_lookback_s, station.imu_rate_hz))
     , history_(samples_in(params_.fastening_rollback_s, station.imu_rate_hz) + 2) {
-  if (station_.holder) {
-    holder_.emplace(*station_.holder, station_.tip_offset, params_.holder);
-  }
+  HolderWatchParams seat;
+  seat.tilt = params_.holder;
+  seat.need_position = false; // no balancer: the tilt, stillness and seat time decide
+  holder_ = HolderWatch(station_, seat);
   events_.reserve(16);
   reset(TrackerInit{});
 }
@@ -52,7 +53,8 @@ void ImuMagTracker::reset(const TrackerInit& init) {
   stationary_.reset_state();
   fastening_.reset_state();
   fastening_mag_.reset_state();
-  gyro_bias_.reset_state();
+  initial_rest_.reset_state();
+  holder_.reset();
   recent_accel_.clear();
   history_.clear();
   events_.clear();
@@ -132,10 +134,12 @@ void ImuMagTracker::update_imu(const ImuSample& sample) {
   }
   state_.t_last = t;
 
-  const Eigen::Vector3d accel = station_.imu_to_tool * sample.accel;
-  Eigen::Vector3d omega = station_.imu_to_tool * sample.gyro;
+  const Eigen::Vector3d accel = station_.imu_to_tool * to_eigen(sample.accel);
+  Eigen::Vector3d omega = station_.imu_to_tool * to_eigen(sample.gyro);
   if (params_.gyro_bias_s > 0.0) {
-    omega = gyro_bias_.update(t, omega); // Rules 6-1..6-3
+    // Rules 6-1..6-3: ω = 0 during the rest, then the bias removed.
+    omega = initial_rest_.update(t, omega, accel) ? Eigen::Vector3d::Zero()
+                                                  : initial_rest_.corrected(omega);
   }
   if (!state_.oriented) {
     state_.q = tilt_and_yaw(accel, 0.0); // Unknown: tilt now, heading unknown (0)
@@ -144,8 +148,8 @@ void ImuMagTracker::update_imu(const ImuSample& sample) {
 
   const bool stationary = stationary_.update(t, accel, omega);
   const bool with_mag = params_.use_magnetometer && sample.has_mag;
-  const bool fastening =
-      with_mag ? fastening_mag_.update(t, accel, sample.mag) : fastening_.update(t, accel);
+  const bool fastening = with_mag ? fastening_mag_.update(t, accel, to_eigen(sample.mag))
+                                  : fastening_.update(t, accel);
   const bool onset = with_mag ? fastening_mag_.onset() : fastening_.onset();
   const bool still = stationary || fastening;
   recent_accel_.push(accel);
@@ -194,16 +198,19 @@ void ImuMagTracker::update_imu(const ImuSample& sample) {
   state_.was_stationary = stationary;
   history_.push({t, state_.p, state_.v});
 
-  bool in_holder = false;
-  if (stationary && holder_) {
-    const HolderResult h = holder_->evaluate(true, stationary_.mean_accel(), state_.q);
-    if (h.in_holder) { // Rule 4-3 (holder): pose known up to φ, recovered from Ā
-      in_holder = true;
-      state_.q = h.orientation;
-      state_.p = h.position;
-      state_.last_position_reset = t;
-    }
+  HolderInputs seat;
+  seat.t = t;
+  seat.stationary = stationary;
+  seat.mean_force = stationary_.mean_accel();
+  seat.force = accel;
+  seat.rate = omega;
+  seat.orientation = state_.q;
+  if (holder_.update(seat)) { // Rule 4-3 (holder): pose known up to φ, recovered from Ā
+    state_.q = holder_.pose().orientation;
+    state_.p = holder_.pose().position;
+    state_.last_position_reset = t;
   }
+  const bool in_holder = holder_.seated();
   if (onset) {
     identify_bolt(t);
   }
@@ -212,10 +219,7 @@ void ImuMagTracker::update_imu(const ImuSample& sample) {
 
 void ImuMagTracker::publish(TimeNs t, bool stationary, bool fastening, bool in_holder) {
   out_.t = t;
-  out_.orientation = state_.q;
-  out_.position = state_.p;
-  out_.tip = state_.p + state_.q * station_.tip_offset;
-  out_.tool_axis = state_.q * Eigen::Vector3d::UnitZ();
+  set_pose(out_, state_.q, state_.p, station_.tip_offset);
   const double tau = seconds(t - state_.last_position_reset);
   out_.tip_sigma = 0.5 * params_.accel_error * tau * tau;
   out_.stationary = stationary;

@@ -39,7 +39,7 @@ KfFuzzyTracker::KfFuzzyTracker(const StationModel& station, const KfFuzzyParams&
     , stationary_(params_.stationary)
     , fastening_(params_.fastening)
     , bolts_(station_, params_.bolt)
-    , gyro_bias_(GyroBiasParams{params_.gyro_bias_s})
+    , initial_rest_(InitialRestParams{params_.gyro_bias_s})
     , fastened_(station.bolts.size(), false)
     , holder_(station) {
   events_.reserve(16);
@@ -70,7 +70,7 @@ void KfFuzzyTracker::reset(const TrackerInit& init) {
   state_.p_pos = Eigen::Vector3d(0.01, 0.01, 1.0).asDiagonal();
   stationary_.reset_state();
   fastening_.reset_state();
-  gyro_bias_.reset_state();
+  initial_rest_.reset_state();
   holder_.reset();
   std::fill(fastened_.begin(), fastened_.end(), false);
   events_.clear();
@@ -124,9 +124,9 @@ void KfFuzzyTracker::update_position(const PositionSample& sample) {
   if (!sample.valid) {
     return;
   }
-  stationary_.update_position(sample.t, sample.p);
+  stationary_.update_position(sample.t, to_eigen(sample.p));
   if (!state_.positioned) {
-    state_.x_pos.row(0) = sample.p.transpose();
+    state_.x_pos.row(0) = to_eigen(sample.p).transpose();
     state_.x_pos.row(1).setZero();
     state_.positioned = true;
     return;
@@ -135,7 +135,7 @@ void KfFuzzyTracker::update_position(const PositionSample& sample) {
   // Scalar update on P, the same gain for each axis.
   const double r = params_.position_noise * params_.position_noise;
   const Eigen::Vector3d k = state_.p_pos.col(0) / (state_.p_pos(0, 0) + r);
-  const Eigen::RowVector3d innovation = sample.p.transpose() - state_.x_pos.row(0);
+  const Eigen::RowVector3d innovation = to_eigen(sample.p).transpose() - state_.x_pos.row(0);
   state_.x_pos += k * innovation;
   state_.p_pos -= k * state_.p_pos.row(0);
 }
@@ -151,10 +151,12 @@ void KfFuzzyTracker::update_imu(const ImuSample& sample) {
     state_.t_kf = t;
   }
   state_.t_imu = t;
-  const Eigen::Vector3d accel = station_.imu_to_tool * sample.accel;
-  Eigen::Vector3d gyro = station_.imu_to_tool * sample.gyro;
+  const Eigen::Vector3d accel = station_.imu_to_tool * to_eigen(sample.accel);
+  Eigen::Vector3d gyro = station_.imu_to_tool * to_eigen(sample.gyro);
   if (params_.gyro_bias_s > 0.0) {
-    gyro = gyro_bias_.update(t, gyro); // Rules 6-1..6-3
+    // Rules 6-1..6-3: ω = 0 during the rest, then the bias removed.
+    gyro = initial_rest_.update(t, gyro, accel) ? Eigen::Vector3d::Zero()
+                                                : initial_rest_.corrected(gyro);
   }
   if (!state_.oriented) {
     set_orientation(tilt_and_yaw(accel, 0.0), 0.5); // Unknown: tilt now, heading 0
@@ -286,10 +288,7 @@ void KfFuzzyTracker::identify_bolt(TimeNs t) {
 void KfFuzzyTracker::publish(TimeNs t, bool stationary, bool fastening) {
   const Eigen::Quaterniond q = orientation();
   out_.t = t;
-  out_.orientation = q;
-  out_.position = state_.x_pos.row(0).transpose();
-  out_.tip = out_.position + q * station_.tip_offset;
-  out_.tool_axis = q * Eigen::Vector3d::UnitZ();
+  set_pose(out_, q, state_.x_pos.row(0).transpose(), station_.tip_offset);
   // 1σ: the position KF's plus the lever of the orientation uncertainty over ‖L‖.
   const double sigma_q = std::sqrt(std::max(0.0, state_.p_ori.topLeftCorner<4, 4>().trace()));
   out_.tip_sigma = std::sqrt(state_.p_pos(0, 0)) + 2.0 * sigma_q * station_.tip_offset.norm();

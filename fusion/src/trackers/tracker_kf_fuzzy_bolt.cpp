@@ -1,4 +1,5 @@
 // Rules 5-8..5-11: fastened bolt identification with the position-sensor gate and fuzzy outputs.
+#include <fastrack/fusion/pse_gate.hpp>
 #include <fastrack/fusion/trackers/tracker_kf_fuzzy_bolt.hpp>
 
 #include <algorithm>
@@ -20,13 +21,7 @@ KfFuzzyBoltIdentifier::KfFuzzyBoltIdentifier(const StationModel& station,
 BoltDecision KfFuzzyBoltIdentifier::identify(const Eigen::Vector3d& p, const Eigen::Vector3d& tip,
                                              double runtime_s, const std::vector<bool>& fastened) {
   BoltDecision d;
-  const double l = station_->tip_offset.norm();
-  for (std::size_t n = 0; n < station_->bolts.size(); ++n) {
-    const double pse = std::abs((p - station_->bolts[n].position).norm() - l); // (5-16)
-    if (pse <= gate_) {                                                        // (5-17)
-      d.candidates.push_back(static_cast<BoltIndex>(n));
-    }
-  }
+  gate_candidates(p, *station_, gate_, d.candidates); // (5-16), (5-17)
   if (d.candidates.empty()) {
     return d;
   }
@@ -78,7 +73,7 @@ BoltDecision KfFuzzyBoltIdentifier::identify(const Eigen::Vector3d& p, const Eig
   for (BoltIndex n : d.tied) {
     const auto& b = station_->bolts[static_cast<std::size_t>(n)];
     const double pe = (tip - b.position).norm();
-    const double pse = std::abs((p - b.position).norm() - l);
+    const double pse = position_sensor_error(p, b.position, station_->tip_offset);
     const double out2 = pe_(pe) * pse_(pse);
     if (out2 > best2) {
       best2 = out2;

@@ -4,7 +4,7 @@
 // guard, not a pass/fail limit).
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/samples.hpp>
 #include <fastrack/testsupport/child_process.hpp>
 #include <fastrack/testsupport/temp_dir.hpp>
 

@@ -43,9 +43,9 @@ struct RowScore {
   double tip_sq = 0.0;
   long tip_n = 0;
   void add(const TrackState& s, const session::TruthRow& row) {
-    orientation.add(s.orientation, *row.orientation);
+    orientation.add(to_eigen(s.orientation), to_eigen(*row.orientation));
     if (row.tip) {
-      tip_sq += (s.tip - *row.tip).squaredNorm();
+      tip_sq += (to_eigen(s.tip) - to_eigen(*row.tip)).squaredNorm();
       ++tip_n;
     }
   }
@@ -76,8 +76,9 @@ public:
     const bool moving = row.state == "moving";
     if (row.orientation) {
       all_.add(now, row);
-      if (now.valid && fusion::orientation_error(now.orientation, *row.orientation).total >
-                           EvaluationReport::kWrongDeg * std::numbers::pi / 180.0) {
+      if (now.valid &&
+          fusion::orientation_error(to_eigen(now.orientation), to_eigen(*row.orientation)).total >
+              EvaluationReport::kWrongDeg * std::numbers::pi / 180.0) {
         ++valid_wrong_;
       }
       if (moving) {
@@ -87,7 +88,7 @@ public:
         }
       }
       if (t_motion_ && seconds(row.t - *t_motion_) > settle_s_ && (moving || !any_moving())) {
-        settled_.add(now.orientation, *row.orientation);
+        settled_.add(to_eigen(now.orientation), to_eigen(*row.orientation));
       }
     }
     contacts(row, now);
@@ -123,7 +124,7 @@ private:
     TipAtBolt c;
     c.bolt = row.bolt;
     c.t = seconds(row.t);
-    Eigen::Vector3d truth_tip = row.tip.value_or(Eigen::Vector3d::Zero());
+    Eigen::Vector3d truth_tip = to_eigen(row.tip.value_or(Vec3{}));
     if (!row.tip) {
       const int b = station_.bolt_index(row.bolt);
       if (b >= 0) {
@@ -131,7 +132,7 @@ private:
         truth_tip = Eigen::Vector3d(p[0], p[1], p[2]);
       }
     }
-    c.error_mm = 1e3 * (s.tip - truth_tip);
+    c.error_mm = 1e3 * (to_eigen(s.tip) - truth_tip);
     c.error_total_mm = c.error_mm.norm();
     contacts_.push_back(c);
   }
@@ -181,8 +182,8 @@ private:
     }
     const auto& bolt = station_.bolts[static_cast<std::size_t>(b)];
     const Eigen::Vector3d pos(bolt.position[0], bolt.position[1], bolt.position[2]);
-    a.error_mm = 1e3 * (before.tip - pos).norm();
-    a.tip_at_bolt = (before.tip - pos).norm() <= bolt.tolerance.radius;
+    a.error_mm = 1e3 * (to_eigen(before.tip) - pos).norm();
+    a.tip_at_bolt = (to_eigen(before.tip) - pos).norm() <= bolt.tolerance.radius;
     a.unambiguous = a.tip_at_bolt;
     for (const auto& h : before.hypotheses) {
       a.unambiguous = a.unambiguous && h.tip_bolt == b;
@@ -276,8 +277,10 @@ EvaluationReport evaluate_session(const std::filesystem::path& dir,
       throw session::SessionError(*files.truth_csv, 0, "no row has an orientation (--init truth)");
     }
     init.mode = fusion::InitMode::Known;
-    init.orientation = *row->orientation;
-    init.position = row->position;
+    init.orientation = to_eigen(*row->orientation);
+    if (row->position) {
+      init.position = to_eigen(*row->position);
+    }
     break;
   }
   }

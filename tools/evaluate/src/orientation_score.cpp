@@ -1,7 +1,7 @@
 // OrientationScore (orientation_score.hpp).
+#include <fastrack/core/units.hpp>
 #include <fastrack/evaluate/orientation_score.hpp>
 #include <fastrack/fusion/quaternion.hpp>
-#include <fastrack/fusion/units.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -123,10 +123,10 @@ private:
     // The encoders latch at the SYNC (transmission type 1): the error at its time.
     const double t_s = static_cast<double>(sync.record.t - *result_.time_origin) * 1e-9;
     const Eigen::Vector3d e = settings_.error->at(t_s);
-    const Eigen::Vector3d p = protocol::cardan_position(geometry_, raw) + e;
+    const Eigen::Vector3d p = to_eigen(protocol::cardan_position(geometry_, raw)) + e;
     protocol::BalancerRaw moved;
     try {
-      moved = protocol::cardan_inverse(geometry_, p);
+      moved = protocol::cardan_inverse(geometry_, to_vec3(p));
     } catch (const std::domain_error& ex) {
       throw session::SessionError(in_, slot(0).line,
                                   std::string("the position with the encoder error added cannot "

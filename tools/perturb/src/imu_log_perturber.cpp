@@ -1,6 +1,6 @@
 // Taps written into imu.log: the GX2 stream parsed as the session reader parses it,
 // each sample timed by the same clocks, the packets edited in place.
-#include <fastrack/fusion/units.hpp>
+#include <fastrack/core/units.hpp>
 #include <fastrack/perturb/imu_log_perturber.hpp>
 #include <fastrack/perturb/random_source.hpp>
 #include <fastrack/protocol/gx2.hpp>

@@ -1,4 +1,4 @@
-#include <fastrack/fusion/units.hpp>
+#include <fastrack/core/units.hpp>
 #include <fastrack/protocol/gx2_packet.hpp>
 #include <fastrack/sim/imu_model.hpp>
 

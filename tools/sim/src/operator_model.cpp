@@ -1,4 +1,4 @@
-#include <fastrack/fusion/units.hpp>
+#include <fastrack/core/units.hpp>
 #include <fastrack/sim/operator_errors.hpp>
 #include <fastrack/sim/operator_model.hpp>
 #include <fastrack/sim/random_streams.hpp>

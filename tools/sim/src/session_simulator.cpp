@@ -1,3 +1,4 @@
+#include <fastrack/fusion/types.hpp>
 #include <fastrack/protocol/balancer.hpp>
 #include <fastrack/protocol/gx2_packet.hpp>
 #include <fastrack/session/can_log.hpp>
@@ -120,7 +121,7 @@ void write_can_log(const std::filesystem::path& file, const config::Station& sta
     // Every encoder latches its value at the SYNC (transmission type 1).
     const double t = to_s(t_sync);
     const Eigen::Vector3d p = cursor.at(t).p + error.at(t);
-    const protocol::BalancerRaw raw = protocol::cardan_inverse(geometry, p);
+    const protocol::BalancerRaw raw = protocol::cardan_inverse(geometry, to_vec3(p));
     const std::uint32_t values[3] = {raw.length_um, raw.alpha_counts, raw.beta_counts};
     // A dropout: one node's TPDO2 (or, less often, all three) never comes.
     int dropped = -1;
@@ -243,9 +244,9 @@ void write_imu_and_truth(const SimulationOptions& options, const config::Station
 
     session::TruthRow row;
     row.t = kEpoch + t_ns;
-    row.position = motion.p;
-    row.orientation = motion.q;
-    row.tip = motion.p + motion.q * tip_offset;
+    row.position = to_vec3(motion.p);
+    row.orientation = to_quat(motion.q);
+    row.tip = to_vec3(motion.p + motion.q * tip_offset);
     row.state = piece.label.state;
     row.bolt = piece.label.bolt;
     row.attempt = piece.label.attempt;

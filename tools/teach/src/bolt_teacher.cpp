@@ -29,9 +29,9 @@ void BoltTeacher::restart(const TrackState& s) {
   start_ = s.t;
   last_t_ = s.t;
   n_ = 1;
-  sum_ = s.tip;
-  sum_sq_ = s.tip.squaredNorm();
-  axis_sum_ = s.tool_axis;
+  sum_ = to_eigen(s.tip);
+  sum_sq_ = to_eigen(s.tip).squaredNorm();
+  axis_sum_ = to_eigen(s.tool_axis);
 }
 
 std::optional<TaughtBolt> BoltTeacher::update(const TrackState& s) {
@@ -40,13 +40,13 @@ std::optional<TaughtBolt> BoltTeacher::update(const TrackState& s) {
     return std::nullopt;
   }
   if (!armed_) {
-    if ((s.tip - last_recorded_).norm() > params_.depart_m) {
+    if ((to_eigen(s.tip) - last_recorded_).norm() > params_.depart_m) {
       armed_ = true;
     } else {
       return std::nullopt;
     }
   }
-  if (holder_tip_ && (s.tip - *holder_tip_).norm() < params_.holder_radius_m) {
+  if (holder_tip_ && (to_eigen(s.tip) - *holder_tip_).norm() < params_.holder_radius_m) {
     open_ = false;
     return std::nullopt;
   }
@@ -55,14 +55,14 @@ std::optional<TaughtBolt> BoltTeacher::update(const TrackState& s) {
     return std::nullopt;
   }
   const Eigen::Vector3d mean = sum_ / n_;
-  if ((s.tip - mean).norm() > params_.still_radius_m) {
+  if ((to_eigen(s.tip) - mean).norm() > params_.still_radius_m) {
     restart(s); // moved: a new window starts here
     return std::nullopt;
   }
   ++n_;
-  sum_ += s.tip;
-  sum_sq_ += s.tip.squaredNorm();
-  axis_sum_ += s.tool_axis;
+  sum_ += to_eigen(s.tip);
+  sum_sq_ += to_eigen(s.tip).squaredNorm();
+  axis_sum_ += to_eigen(s.tool_axis);
   last_t_ = s.t;
   if (still_s() < params_.window_s) {
     return std::nullopt;

@@ -46,8 +46,8 @@ std::optional<NamedBolt> TeachRun::imu(const ImuSample& sample) {
   const TrackState& s = tracker_->state();
   if (params_.pivot) {
     if (s.valid) {
-      pivot_points_.push_back(s.position);
-      pivot_orientations_.push_back(s.orientation);
+      pivot_points_.push_back(to_eigen(s.position));
+      pivot_orientations_.push_back(to_eigen(s.orientation));
     }
     return std::nullopt;
   }

@@ -3,8 +3,8 @@
 // feeds them in; the tracker never reads a clock or does I/O.
 #pragma once
 
+#include <fastrack/core/tool_run_event.hpp>
 #include <fastrack/fusion/station_model.hpp>
-#include <fastrack/fusion/tool_run_event.hpp>
 #include <fastrack/fusion/types.hpp>
 
 #include <memory>

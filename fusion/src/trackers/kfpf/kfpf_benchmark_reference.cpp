@@ -59,7 +59,7 @@ void KfPfBenchmarkReference::update_imu(const ImuSample& sample) {
   }
   started_ = true;
   t_imu_ = sample.t;
-  const Eigen::Vector3d omega = sample.gyro - bias_;
+  const Eigen::Vector3d omega = to_eigen(sample.gyro) - bias_;
   const double kf_dt = std::clamp(seconds(sample.t - t_kf_), 0.0, 0.1);
   t_kf_ = std::max(t_kf_, sample.t);
   noise_elapsed_s_ += dt;
@@ -79,7 +79,8 @@ void KfPfBenchmarkReference::update_imu(const ImuSample& sample) {
       const Eigen::Vector3d n(random_.normal(), random_.normal(), random_.normal());
       p.q = (p.q * rotation_vector_to_quaternion(sigma * n)).normalized();
     }
-    const Eigen::Vector3d a = p.q * sample.accel - Eigen::Vector3d(0.0, 0.0, station_.gravity);
+    const Eigen::Vector3d a =
+        p.q * to_eigen(sample.accel) - Eigen::Vector3d(0.0, 0.0, station_.gravity);
     predict(p, kf_dt);
     const Eigen::Matrix3d s = h * p.cov * h.transpose() + r * Eigen::Matrix3d::Identity();
     const Eigen::Matrix<double, 9, 3> k = p.cov * h.transpose() * s.inverse();
@@ -104,7 +105,7 @@ void KfPfBenchmarkReference::update_position(const PositionSample& sample) {
     predict(p, dt);
     const Eigen::Matrix3d s = h * p.cov * h.transpose() + r * Eigen::Matrix3d::Identity();
     const Eigen::Matrix<double, 9, 3> k = p.cov * h.transpose() * s.inverse();
-    const Eigen::Vector3d e = sample.p - h * p.x;
+    const Eigen::Vector3d e = to_eigen(sample.p) - h * p.x;
     p.innovation += e.squaredNorm() / (s.trace() / 3.0);
     p.x += k * e;
     p.cov = (Mat9::Identity() - k * h) * p.cov;

@@ -29,6 +29,15 @@ double heading_of(const Eigen::Quaterniond& d) {
   const Eigen::Vector3d x = d * Eigen::Vector3d::UnitX();
   return std::atan2(x.y(), x.x());
 }
+PositionStationaryParams rule_6_4_params(const KfPfParams& params, const StationModel& station) {
+  PositionStationaryParams p;
+  p.t_stationary = params.still_time_s;
+  p.gyro_max_error = params.still_gyro_max;
+  p.accel_max_noise = params.still_accel_noise;
+  p.position_max_error = params.still_position_error;
+  p.position_period_s = station.position_period_s;
+  return p;
+}
 } // namespace
 
 void ParticleArrays::resize(std::size_t n) {
@@ -135,6 +144,9 @@ void KfPf::reset(const TrackerInit& init) {
   st_.init = resolved;
   st_.holder = HolderWatch(station_);
   st_.rundown = RundownArbiter(params_.rundown); // rundown hook (rundown_arbiter.hpp)
+  st_.initial_rest =
+      InitialRestEstimator(InitialRestParams{params_.bias_time_s, params_.bias_over_initial_rest});
+  st_.rest = PositionStationaryDetector(rule_6_4_params(params_, station_));
   st_.particles.resize(n);
   st_.scratch.resize(n);
   st_.noise.assign(3 * n, 0.0);
@@ -146,7 +158,7 @@ void KfPf::reset(const TrackerInit& init) {
   st_.hypotheses.reserve(n + 1);
   st_.identified.reserve(station_.bolts.size() + 64);
   st_.events.reserve(16);
-  st_.out.orientation = st_.init.orientation;
+  st_.out.orientation = to_quat(st_.init.orientation);
   st_.out.hypotheses.reserve(n + 1);
 }
 
@@ -250,10 +262,9 @@ void KfPf::draw_particles(const Eigen::Quaterniond& centre, double sigma, bool s
 }
 
 void KfPf::finish_initialisation() {
-  const double count = static_cast<double>(std::max(1L, st_.bias_samples));
   // Rule 6-2: bias = mean rate of the rest.
-  st_.gyro_bias = st_.gyro_sum / count;
-  const Eigen::Vector3d mean_force = st_.accel_sum / count;
+  st_.gyro_bias = st_.initial_rest.bias();
+  const Eigen::Vector3d mean_force = st_.initial_rest.mean_force();
   const bool unknown = st_.init.mode == InitMode::Unknown;
   draw_particles(st_.init.orientation, unknown ? 0.0 : params_.known_init_sigma, unknown,
                  mean_force);
@@ -421,26 +432,6 @@ void KfPf::check_refiner() {
     r(2, 2) += kNoHeadingVariance;
     refiner_.update_attitude(st_.refiner, st_.cloud_mean, r);
   }
-}
-
-void KfPf::detect_stationary_imu(const Eigen::Vector3d& omega, const Eigen::Vector3d& force,
-                                 TimeNs t) {
-  // Rule 6-4 (IMU part): every axis rate below the gyro's max error and the
-  // acceleration within the noise of its running mean since the quiet run began.
-  const bool rate_quiet = omega.cwiseAbs().maxCoeff() <= params_.still_gyro_max;
-  bool accel_quiet = true;
-  if (st_.quiet_accel_n > 0) {
-    accel_quiet = (force - st_.quiet_accel_mean).cwiseAbs().maxCoeff() < params_.still_accel_noise;
-  }
-  st_.imu_moving = !rate_quiet || !accel_quiet;
-  if (st_.imu_moving) {
-    st_.t_quiet = t;
-    st_.quiet_accel_n = 0;
-    st_.quiet_position_n = 0;
-  }
-  ++st_.quiet_accel_n;
-  st_.quiet_accel_mean += (force - st_.quiet_accel_mean) / static_cast<double>(st_.quiet_accel_n);
-  st_.stationary = seconds(t - st_.t_quiet) >= params_.still_time_s;
 }
 
 void KfPf::predict_means(double dt) {
@@ -877,12 +868,11 @@ void KfPf::end_window() {
 }
 
 void KfPf::update_imu(const ImuSample& sample) {
-  const Eigen::Vector3d gyro = station_.imu_to_tool * sample.gyro;
-  Eigen::Vector3d force = station_.imu_to_tool * sample.accel;
+  const Eigen::Vector3d gyro = station_.imu_to_tool * to_eigen(sample.gyro);
+  Eigen::Vector3d force = station_.imu_to_tool * to_eigen(sample.accel);
   double dt = 0.0;
   if (!st_.have_imu) {
     st_.t_first = sample.t;
-    st_.t_quiet = sample.t;
     st_.t_last_imu_motion = sample.t - TimeNs{10'000'000'000}; // no disturbance yet
     st_.t_kf = sample.t;
   } else {
@@ -890,7 +880,8 @@ void KfPf::update_imu(const ImuSample& sample) {
   }
   st_.have_imu = true;
   st_.t_imu = sample.t;
-  detect_stationary_imu(gyro - st_.gyro_bias, force, sample.t);
+  st_.stationary = st_.rest.update_imu(sample.t, force, gyro - st_.gyro_bias); // Rule 6-4
+  st_.imu_moving = st_.rest.imu_moving();
   // Tool in its holder (§4.4.2): seated ends a cycle, taken out starts one.
   const bool anchor =
       st_.holder.update(kfpf_holder_inputs(st_, gyro - st_.gyro_bias, force, sample.t));
@@ -899,7 +890,6 @@ void KfPf::update_imu(const ImuSample& sample) {
   bool fastening_now = st_.rundown.onset();
 
   if (st_.phase == KfPfPhase::Uninitialised) {
-    const bool bias_time = seconds(sample.t - st_.t_first) < params_.bias_time_s;
     // A disturbance is IMU motion with gaps under kKnockGapS; one with tap_max_s of
     // moving samples (a knock rings for 10–20 ms), or any balancer motion, ends it.
     const bool in_disturbance = seconds(sample.t - st_.t_last_imu_motion) < kKnockGapS;
@@ -914,8 +904,7 @@ void KfPf::update_imu(const ImuSample& sample) {
     if (st_.imu_moving || in_disturbance) {
       // What the tool turned through since the disturbance began: if it proves to
       // be the start of the motion, the tracking starts from it.
-      const double count = static_cast<double>(std::max(1L, st_.bias_samples));
-      const Eigen::Vector3d rate = gyro - st_.gyro_sum / count;
+      const Eigen::Vector3d rate = st_.initial_rest.corrected(gyro);
       st_.disturbance_turn =
           (st_.disturbance_turn * rotation_vector_to_quaternion(rate * dt)).normalized();
     }
@@ -926,14 +915,8 @@ void KfPf::update_imu(const ImuSample& sample) {
     if (st_.translating || (disturbed && st_.disturbance_motion_s >= params_.tap_max_s)) {
       st_.initial_rest_over = true; // the tool moves: no knock lasts this long
     }
-    const bool rest_goes_on = params_.bias_over_initial_rest && !st_.initial_rest_over;
-    if (bias_time || rest_goes_on) {
-      // Rule 6-1: sum the rates, output ω = 0 (a knock and its ringing left out).
-      if (!disturbed) {
-        st_.gyro_sum += gyro;
-        st_.accel_sum += force;
-        ++st_.bias_samples;
-      }
+    // Rule 6-1: sum the rates, output ω = 0 (a knock and its ringing left out).
+    if (st_.initial_rest.update(sample.t, gyro, force, disturbed, st_.initial_rest_over)) {
       publish(sample.t);
       return;
     }
@@ -950,7 +933,7 @@ void KfPf::update_imu(const ImuSample& sample) {
   }
 
   // Gyro saturation: not valid while clipped, re-spread when back in range.
-  const bool clipped = track_saturation(sample.gyro);
+  const bool clipped = track_saturation(to_eigen(sample.gyro));
   if (clipped) {
     st_.saturated_time_s += dt;
     if (params_.saturation_rate_margin * station_.gyro_range * st_.saturated_time_s >
@@ -1033,7 +1016,7 @@ void KfPf::update_imu(const ImuSample& sample) {
       // the norm and dip do not always show (BROAD 26, a vibrating phone: 0.80° →
       // 4.6° with the field used throughout).
       const auto correction =
-          magnetic_.add(st_.magnetometer, q, station_.imu_to_tool * sample.mag, dt);
+          magnetic_.add(st_.magnetometer, q, station_.imu_to_tool * to_eigen(sample.mag), dt);
       if (correction && !heading_check_.judged(st_.heading_check)) {
         const double gain = std::min(1.0, params_.magnetometer.period_s /
                                               std::max(params_.heading_pull_time_s, 1e-9));
@@ -1070,30 +1053,19 @@ void KfPf::update_position(const PositionSample& sample) {
   if (!sample.valid) {
     return;
   }
-  st_.rundown.update_position(sample.t, sample.p); // rundown hook
+  st_.rundown.update_position(sample.t, to_eigen(sample.p)); // rundown hook
   // Rule 6-4 (position part): still within the sensor's error of its mean.
-  if (st_.quiet_position_n > 0 &&
-      (sample.p - st_.quiet_position_mean).cwiseAbs().maxCoeff() >= params_.still_position_error) {
-    st_.t_quiet = sample.t;
-    st_.quiet_accel_n = 0;
-    st_.quiet_position_n = 0;
+  if (st_.rest.update_position(sample.t, to_eigen(sample.p))) {
     st_.stationary = false;
     st_.initial_rest_over = true; // the balancer saw the tool move: no knock does that
   }
-  ++st_.quiet_position_n;
-  // The mean forgets over t_stationary (choice): the balancer's error drifts slowly
-  // (thesis Fig. 6-15, up to ~1 mm/s), and against the mean of a long rest that drift
-  // alone broke the rest every few seconds and let the gyro's bias walk in.
-  const double forget = std::max(1.0 / static_cast<double>(st_.quiet_position_n),
-                                 station_.position_period_s / params_.still_time_s);
-  st_.quiet_position_mean += (sample.p - st_.quiet_position_mean) * std::min(1.0, forget);
   if (!st_.have_translation_ref ||
       seconds(sample.t - st_.t_translation_ref) >= params_.translation_period_s) {
     const double period = seconds(sample.t - st_.t_translation_ref);
-    st_.translating =
-        st_.have_translation_ref && (sample.p - st_.translation_ref).cwiseAbs().maxCoeff() >
-                                        params_.translation_speed_ms * period;
-    st_.translation_ref = sample.p;
+    st_.translating = st_.have_translation_ref &&
+                      (to_eigen(sample.p) - st_.translation_ref).cwiseAbs().maxCoeff() >
+                          params_.translation_speed_ms * period;
+    st_.translation_ref = to_eigen(sample.p);
     st_.t_translation_ref = sample.t;
     st_.have_translation_ref = true;
   }
@@ -1101,12 +1073,12 @@ void KfPf::update_position(const PositionSample& sample) {
   const double reading_dt =
       st_.have_position ? std::clamp(seconds(sample.t - st_.t_last_position), 0.0, 60.0) : 0.0;
   st_.have_position = true;
-  st_.last_position = sample.p;
+  st_.last_position = to_eigen(sample.p);
   st_.t_last_position = sample.t;
   if (st_.balancer_drift.active()) {
     // Held on a bolt through a rundown the tool is at rest too (hold_on_bolt).
-    track_balancer_drift(st_, station_, st_.holder, sample.p, st_.stationary || st_.on_bolt,
-                         reading_dt);
+    track_balancer_drift(st_, station_, st_.holder, to_eigen(sample.p),
+                         st_.stationary || st_.on_bolt, reading_dt);
   }
   if (st_.phase != KfPfPhase::Tracking) {
     return;
@@ -1150,8 +1122,7 @@ void KfPf::publish(TimeNs t) {
   if (st_.phase != KfPfPhase::Tracking) {
     st_.out.valid = false;
     if (st_.have_position) {
-      st_.out.position = st_.last_position;
-      st_.out.tip = st_.out.position + st_.out.orientation * station_.tip_offset;
+      set_pose(st_.out, to_eigen(st_.out.orientation), st_.last_position, station_.tip_offset);
     }
     return;
   }
@@ -1172,10 +1143,7 @@ void KfPf::publish(TimeNs t) {
     q = st_.refiner.q;
     p = st_.refiner.p;
   }
-  st_.out.orientation = q;
-  st_.out.position = p;
-  st_.out.tip = p + q * station_.tip_offset;
-  st_.out.tool_axis = q * Eigen::Vector3d::UnitZ();
+  set_pose(st_.out, q, p, station_.tip_offset);
   st_.out.valid = st_.orientation_known && !st_.heading_unobserved;
   st_.out.heading_unobserved = st_.orientation_known && st_.heading_unobserved;
   st_.out.tip_sigma = std::sqrt(st_.tip_spread_m2 + st_.riccati.covariance()(0, 0));

@@ -3,9 +3,7 @@
 // strings, so producing them costs no allocation; describe() renders text.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
-
-#include <Eigen/Core>
+#include <fastrack/core/track_state.hpp>
 
 #include <cstdint>
 
@@ -108,9 +106,9 @@ struct Event {
   FaultKind fault = FaultKind::None;
   AlarmKind alarm = AlarmKind::None;
   CycleSource source = CycleSource::None;
-  ResultRecord result;          ///< FasteningResult only
-  Eigen::Vector3d tip{0, 0, 0}; ///< tip estimate at the time
-  double confidence = 0.0;      ///< hypothesis weight share at the due bolt (1 = single)
+  ResultRecord result;     ///< FasteningResult only
+  Vec3 tip;                ///< tip estimate at the time
+  double confidence = 0.0; ///< hypothesis weight share at the due bolt (1 = single)
 };
 
 const char* to_string(EventKind k);

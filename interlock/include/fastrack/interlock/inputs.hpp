@@ -2,7 +2,7 @@
 // carries its own time; the interlock never reads a clock.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/tool_command.hpp>
 
 #include <cstdint>
 #include <limits>

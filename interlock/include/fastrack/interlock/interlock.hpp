@@ -53,7 +53,7 @@
 #pragma once
 
 #include <fastrack/config/station.hpp>
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/tool_command.hpp>
 #include <fastrack/interlock/events.hpp>
 #include <fastrack/interlock/inputs.hpp>
 #include <fastrack/interlock/tolerance.hpp>
@@ -248,8 +248,8 @@ private:
 
   // Latest tracker output, summarised (no copy of the hypotheses).
   bool have_track_ = false;
-  Eigen::Vector3d tip_{0, 0, 0};
-  Eigen::Vector3d tool_axis_{0, 0, 1};
+  Vec3 tip_;
+  Vec3 tool_axis_{0.0, 0.0, 1.0};
   bool fastening_ = false;
   bool in_holder_known_ = false;
   bool in_holder_ = false;

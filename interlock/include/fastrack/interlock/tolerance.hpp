@@ -4,8 +4,7 @@
 #pragma once
 
 #include <fastrack/config/station.hpp>
-
-#include <Eigen/Core>
+#include <fastrack/core/vec3.hpp>
 
 #include <cstdint>
 
@@ -13,8 +12,8 @@ namespace fastrack::interlock {
 
 /// One bolt as the interlock sees it, derived once from a config::Bolt.
 struct BoltTarget {
-  Eigen::Vector3d position{0, 0, 0}; ///< B, fixed frame, m
-  Eigen::Vector3d axis{0, 0, 1};     ///< unit bolt axis (the tool z-axis when fastening)
+  Vec3 position;            ///< B, fixed frame, m
+  Vec3 axis{0.0, 0.0, 1.0}; ///< unit bolt axis (the tool z-axis when fastening)
   config::ToleranceShape shape = config::ToleranceShape::Sphere;
   double radius = 0.012;    ///< m
   double half_length = 0.0; ///< m, cylinder only
@@ -27,13 +26,13 @@ BoltTarget make_target(const config::Bolt& bolt);
 
 /// Tip inside the position shape; `margin` (m) widens radius and half-length
 /// (used as hysteresis when deciding that a visit has ended).
-bool tip_inside(const BoltTarget& bolt, const Eigen::Vector3d& tip, double margin = 0.0);
+bool tip_inside(const BoltTarget& bolt, const Vec3& tip, double margin = 0.0);
 
 /// Radius of the smallest sphere around the bolt that holds its position shape, m.
 double bounding_radius(const BoltTarget& bolt);
 
 /// Tool axis within the angle tolerance of the bolt axis (direction matters:
 /// a tool pointing away from the bolt is not at it).
-bool axis_within(const BoltTarget& bolt, const Eigen::Vector3d& tool_axis);
+bool axis_within(const BoltTarget& bolt, const Vec3& tool_axis);
 
 } // namespace fastrack::interlock

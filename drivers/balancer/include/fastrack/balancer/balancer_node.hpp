@@ -6,7 +6,7 @@
 #pragma once
 
 #include <fastrack/balancer/can_endpoint.hpp>
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/samples.hpp>
 #include <fastrack/protocol/balancer.hpp>
 
 #include <boost/asio/io_context.hpp>

@@ -6,7 +6,7 @@
 // opens (libmodbus' shape: the protocol code above never asks which transport).
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/time.hpp>
 #include <fastrack/protocol/can_frame.hpp>
 
 #include <boost/asio/io_context.hpp>

@@ -8,7 +8,7 @@
 // nothing blocks it.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/samples.hpp>
 #include <fastrack/protocol/gx2.hpp>
 
 #include <boost/asio/io_context.hpp>

@@ -3,10 +3,9 @@
 // their values into the tracked point, plus the frames that carry them.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/time.hpp>
+#include <fastrack/core/vec3.hpp>
 #include <fastrack/protocol/can_frame.hpp>
-
-#include <Eigen/Core>
 
 #include <cstdint>
 
@@ -16,7 +15,7 @@ struct BalancerGeometry {
   std::uint8_t node_length = 0x11;
   std::uint8_t node_alpha = 0x12;         ///< outer gimbal axis, about X
   std::uint8_t node_beta = 0x13;          ///< inner gimbal axis, about Y
-  Eigen::Vector3d pivot{0.0, 0.0, 2.0};   ///< P0, m, fixed frame (Z up)
+  Vec3 pivot{0.0, 0.0, 2.0};              ///< P0, m, fixed frame (Z up)
   double length_offset = 0.0;             ///< m, added to the encoder's length
   std::uint32_t counts_per_rev = 65536;   ///< object 0x6001
   TimeNs sync_period = 10'000'000;        ///< 10 ms
@@ -36,15 +35,15 @@ double counts_to_angle(std::uint32_t counts, std::uint32_t counts_per_rev);
 std::uint32_t angle_to_counts(double angle_rad, std::uint32_t counts_per_rev);
 
 /// wire.md §2: d = (−sin β, sin α cos β, −cos α cos β), P = P0 + (L + length_offset)·d.
-Eigen::Vector3d cardan_position(const BalancerGeometry& geometry, std::uint32_t length_um,
-                                std::uint32_t alpha_counts, std::uint32_t beta_counts);
-inline Eigen::Vector3d cardan_position(const BalancerGeometry& geometry, const BalancerRaw& raw) {
+Vec3 cardan_position(const BalancerGeometry& geometry, std::uint32_t length_um,
+                     std::uint32_t alpha_counts, std::uint32_t beta_counts);
+inline Vec3 cardan_position(const BalancerGeometry& geometry, const BalancerRaw& raw) {
   return cardan_position(geometry, raw.length_um, raw.alpha_counts, raw.beta_counts);
 }
 /// The inverse, for the simulator: β = asin(−d_x) in [−90°, 90°], α = atan2(d_y, −d_z),
 /// values rounded to 1 µm / 1 count. Throws std::domain_error when p is at the pivot or
 /// needs a negative or out-of-range encoder length.
-BalancerRaw cardan_inverse(const BalancerGeometry& geometry, const Eigen::Vector3d& p);
+BalancerRaw cardan_inverse(const BalancerGeometry& geometry, const Vec3& p);
 
 // CANopen ids (CiA 301).
 inline constexpr std::uint32_t kNmtId = 0x000;

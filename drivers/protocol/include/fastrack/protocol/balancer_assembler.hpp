@@ -4,7 +4,7 @@
 // position may be used (wire.md §2). No allocation, no clock: time comes with the frame.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/samples.hpp>
 #include <fastrack/protocol/balancer.hpp>
 #include <fastrack/protocol/can_frame.hpp>
 

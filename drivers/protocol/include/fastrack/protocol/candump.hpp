@@ -8,7 +8,7 @@
 // into integer ns without floating point.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/time.hpp>
 #include <fastrack/protocol/can_frame.hpp>
 
 #include <cstddef>

@@ -2,7 +2,7 @@
 // 2^32 ticks = 218.45 s) unwrapped, and mapped onto the host (or session) clock.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/samples.hpp>
 #include <fastrack/protocol/gx2_packet.hpp>
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 // can.log (wire.md §4): can-utils `candump -l` lines, streamed line by line.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/time.hpp>
 #include <fastrack/protocol/can_frame.hpp>
 #include <fastrack/protocol/candump.hpp>
 

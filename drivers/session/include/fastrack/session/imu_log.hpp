@@ -4,7 +4,7 @@
 // device), uppercase hex (lowercase accepted on input). Streamed line by line.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/time.hpp>
 
 #include <cstddef>
 #include <cstdint>

@@ -4,7 +4,7 @@
 // the file.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/samples.hpp>
 #include <fastrack/protocol/balancer.hpp>
 #include <fastrack/protocol/gx2.hpp>
 #include <fastrack/session/can_log.hpp>

@@ -1,5 +1,5 @@
 // The balancer geometry of a loaded station (config::BalancerConfig, m / ms) in the
-// protocol's terms (BalancerGeometry, Eigen / ns).
+// protocol's terms (BalancerGeometry, seam vectors / ns).
 #pragma once
 
 #include <fastrack/config/station.hpp>

@@ -6,7 +6,7 @@
 // station had enabled), which this writer adds and this reader keeps.
 #pragma once
 
-#include <fastrack/fusion/tool_run_event.hpp>
+#include <fastrack/core/tool_run_event.hpp>
 
 #include <cstddef>
 #include <filesystem>
@@ -71,31 +71,31 @@ private:
 /// (kNoBolt when unknown or empty). Returns nothing for `pset`, which the tracker
 /// does not use.
 template <class BoltIndexOf>
-std::optional<fusion::ToolRunEvent> to_run_event(const ToolLogRecord& r, BoltIndexOf bolt_index) {
-  fusion::ToolRunEvent e;
+std::optional<ToolRunEvent> to_run_event(const ToolLogRecord& r, BoltIndexOf bolt_index) {
+  ToolRunEvent e;
   e.t = r.t;
   e.bolt = r.bolt.empty() ? kNoBolt : bolt_index(r.bolt);
   switch (r.event) {
   case ToolLogEvent::Enabled:
-    e.kind = fusion::ToolRunKind::Enabled;
+    e.kind = ToolRunKind::Enabled;
     break;
   case ToolLogEvent::Disabled:
-    e.kind = fusion::ToolRunKind::Disabled;
+    e.kind = ToolRunKind::Disabled;
     break;
   case ToolLogEvent::Pset:
     return std::nullopt;
   case ToolLogEvent::Running:
-    e.kind = fusion::ToolRunKind::Running;
+    e.kind = ToolRunKind::Running;
     break;
   case ToolLogEvent::Result:
-    e.kind = fusion::ToolRunKind::Result;
+    e.kind = ToolRunKind::Result;
     e.ok = r.ok;
     e.torque_nm = r.torque_nm;
     e.angle_deg = r.angle_deg;
     e.pset = r.pset;
     break;
   case ToolLogEvent::Link:
-    e.kind = r.up ? fusion::ToolRunKind::LinkUp : fusion::ToolRunKind::LinkDown;
+    e.kind = r.up ? ToolRunKind::LinkUp : ToolRunKind::LinkDown;
     break;
   }
   return e;

@@ -3,10 +3,8 @@
 // Empty fields mean "not known"; p, q and tip are each all present or all empty.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
+#include <fastrack/core/time.hpp>
+#include <fastrack/core/vec3.hpp>
 
 #include <cstddef>
 #include <filesystem>
@@ -21,10 +19,10 @@ inline constexpr std::string_view kTruthHeader =
     "t,px,py,pz,qw,qx,qy,qz,tipx,tipy,tipz,state,bolt,attempt,expect_enable";
 
 struct TruthRow {
-  TimeNs t = 0;                                  ///< when the sample was taken, logs' clock
-  std::optional<Eigen::Vector3d> position;       ///< tracked point, fixed frame, m
-  std::optional<Eigen::Quaterniond> orientation; ///< tool -> fixed
-  std::optional<Eigen::Vector3d> tip;            ///< m
+  TimeNs t = 0;                    ///< when the sample was taken, logs' clock
+  std::optional<Vec3> position;    ///< tracked point, fixed frame, m
+  std::optional<Quat> orientation; ///< tool -> fixed
+  std::optional<Vec3> tip;         ///< m
   std::string state; ///< holder, moving, stationary, fastening, freerun, shaking, or empty
   std::string bolt;  ///< bolt id in contact, or empty
   std::optional<int> attempt;

@@ -26,7 +26,7 @@
 #pragma once
 
 #include <fastrack/config/station.hpp>
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/tool_command.hpp>
 #include <fastrack/toolctl/endpoint.hpp>
 #include <fastrack/toolctl/tool_events.hpp>
 

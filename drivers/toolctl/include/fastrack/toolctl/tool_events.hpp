@@ -2,7 +2,7 @@
 // event handler (stationd posts each event onto its io_context).
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/track_state.hpp>
 
 #include <cstdint>
 #include <string>

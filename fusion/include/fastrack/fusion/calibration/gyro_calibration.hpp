@@ -1,7 +1,7 @@
-// Gyro calibration: the start-up bias of Rules 6-1..6-3 and the bench method
-// of Appendix B (acceleration sensitivity GAS from two stationary poses, gain
-// GG from one full turn on a reference block). Model (B-1):
-// ω_meas = GG·ω + GB + GAS·A, per axis.
+// Gyro calibration: the bench method of Appendix B (the start-up bias of Rules
+// 6-1..6-3 is calibration/initial_rest.hpp) (acceleration sensitivity GAS from two stationary
+// poses, gain GG from one full turn on a reference block). Model (B-1): ω_meas = GG·ω + GB + GAS·A,
+// per axis.
 #pragma once
 
 #include <fastrack/fusion/calibration/calibration_pose_finder.hpp>
@@ -10,40 +10,6 @@
 #include <Eigen/Core>
 
 namespace fastrack::fusion {
-
-struct GyroBiasParams {
-  double duration_s = 1.0; ///< the tool rests this long after start (Rule 6-1: 1 s)
-};
-
-struct GyroBiasState {
-  Eigen::Vector3d sum{0, 0, 0};  ///< Σ ω_meas during the first second (Rule 6-1)
-  Eigen::Vector3d bias{0, 0, 0}; ///< ω_bias (Rule 6-2), rad/s
-  std::size_t count = 0;
-  TimeNs t_start = 0;
-  bool started = false;
-  bool done = false; ///< the bias is known
-};
-
-/// Rules 6-1..6-3: sum the rate for the first second (outputting ω = 0), take
-/// the mean as the bias, subtract it afterwards.
-class GyroBiasEstimator {
-public:
-  explicit GyroBiasEstimator(const GyroBiasParams& params = {})
-      : params_(params) {}
-
-  /// Returns the bias-corrected rate (zero during the first second), rad/s.
-  Eigen::Vector3d update(TimeNs t, const Eigen::Vector3d& gyro);
-
-  bool done() const { return state_.done; }
-  const Eigen::Vector3d& bias() const { return state_.bias; }
-  const GyroBiasState& state() const { return state_; }
-  void set_state(const GyroBiasState& state) { state_ = state; }
-  void reset_state() { state_ = {}; }
-
-private:
-  GyroBiasParams params_;
-  GyroBiasState state_;
-};
 
 /// GAS per axis (B-2): (ω_A1 − ω_A2)/(A1 − A2), with A the calibrated specific
 /// force along that gyro's axis in the two poses (m/s²). Axes whose A hardly

@@ -53,6 +53,10 @@ struct HolderWatchParams {
   double phi_sigma = 0.0087;
   /// 1σ of the tilt left in the anchored orientation, rad (the averaged gravity direction).
   double tilt_sigma = 0.003;
+  /// Seating needs the balancer's tracked point (the tip test). A tracker with no
+  /// balancer (imu-mag, thesis Option 1) turns it off: the tilt of Rule 4-3, the
+  /// stillness and the seat time decide, as the thesis' holder reset does.
+  bool need_position = true;
   HolderParams tilt{};
 };
 

@@ -17,8 +17,8 @@
 // the bolt update. Pure: no clock, no allocation.
 #pragma once
 
+#include <fastrack/core/tool_run_event.hpp>
 #include <fastrack/fusion/detectors/rundown_detector.hpp>
-#include <fastrack/fusion/tool_run_event.hpp>
 
 namespace fastrack::fusion {
 

@@ -11,7 +11,6 @@
 // defaults below are a choice scaled to a 3DM-GX2 (see each field).
 #pragma once
 
-#include <fastrack/fusion/detectors/stationary_detector_position.hpp>
 #include <fastrack/fusion/detectors/stationary_detector_window.hpp>
 #include <fastrack/fusion/fuzzy.hpp>
 #include <fastrack/fusion/types.hpp>

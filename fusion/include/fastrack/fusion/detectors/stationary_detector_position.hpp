@@ -1,10 +1,15 @@
 // Stationary state with the position sensor (thesis §6.3.1, Rule 6-4): per
-// axis |ω| ≤ ω_max_error, Acc_fluc < A_max_noise and Pos_fluc < P_max_error
-// (6-16, 6-17) for the last t_stationary seconds. The KF-PF then zeroes ω and
-// extends its likelihood window (no resampling while still).
+// axis |ω| ≤ ω_max_error and |a − mean a| < A_max_noise (6-16), and per axis
+// |p − mean p| < P_max_error (6-17), for the last t_stationary seconds. The
+// KF-PF then zeroes ω and extends its likelihood window (no resampling while
+// still).
+//
+// The means are running means over the quiet run, so nothing is stored per
+// sample. The position's mean forgets over t_stationary (choice): the
+// balancer's error drifts slowly (thesis Fig. 6-15, up to ~1 mm/s), and against
+// the mean of a long rest that drift alone broke the rest every few seconds.
 #pragma once
 
-#include <fastrack/fusion/detectors/stationary_detector_window.hpp>
 #include <fastrack/fusion/types.hpp>
 
 #include <Eigen/Core>
@@ -12,47 +17,51 @@
 namespace fastrack::fusion {
 
 struct PositionStationaryParams {
-  double rate_hz = 100.0;            ///< IMU sample rate, Hz
-  double position_rate_hz = 100.0;   ///< balancer sample rate, Hz
-  double t_stationary = 1.0;         ///< s (the thesis: 1 s; application dependent)
-  double gyro_max_error = 0.03;      ///< per axis, rad/s (choice)
-  double accel_max_noise = 0.15;     ///< per axis, m/s² (choice)
-  double position_max_error = 0.002; ///< per axis fluctuation, m (choice; MPSE is absolute)
+  double t_stationary = 1.0;    ///< s (the thesis: 1 s; application dependent)
+  double gyro_max_error = 0.03; ///< |ω| per axis, rad/s (choice)
+  /// |a − mean a| per axis, m/s² (choice: about 5σ of a 3DM-GX2's noise).
+  double accel_max_noise = 0.4;
+  double position_max_error = 0.002; ///< |p − mean p| per axis, m (choice)
+  double position_period_s = 0.01;   ///< the balancer's sample period, s
 };
 
 struct PositionStationaryState {
   bool stationary = false;
-  bool gyro_quiet = false;
-  TimeNs gyro_quiet_since = 0;
-  TimeNs last_t = 0;
-  Eigen::Vector3d accel_sum{0, 0, 0}; ///< growing averages while stationary
-  std::size_t accel_count = 0;
-  Eigen::Vector3d position_sum{0, 0, 0};
-  std::size_t position_count = 0;
+  bool imu_moving = false; ///< the latest IMU sample broke the IMU limits
+  bool started = false;
+  TimeNs quiet_since = 0; ///< start of the current quiet run
+  Eigen::Vector3d accel_mean{0, 0, 0};
+  long accel_count = 0;
+  Eigen::Vector3d position_mean{0, 0, 0};
+  long position_count = 0;
 };
 
 class PositionStationaryDetector {
 public:
-  explicit PositionStationaryDetector(const PositionStationaryParams& params = {});
+  explicit PositionStationaryDetector(const PositionStationaryParams& params = {})
+      : params_(params) {}
 
-  bool update_imu(TimeNs t, const Eigen::Vector3d& accel, const Eigen::Vector3d& gyro);
-  void update_position(TimeNs t, const Eigen::Vector3d& p);
+  /// One IMU sample: specific force (m/s²) and the bias-corrected rate (rad/s), in
+  /// one body frame. Returns stationary().
+  bool update_imu(TimeNs t, const Eigen::Vector3d& accel, const Eigen::Vector3d& rate);
+  /// One balancer position (fixed frame, m). Returns true when it broke the quiet run:
+  /// the balancer saw the tool move.
+  bool update_position(TimeNs t, const Eigen::Vector3d& p);
 
   bool stationary() const { return state_.stationary; }
-  Eigen::Vector3d mean_accel() const;
+  bool imu_moving() const { return state_.imu_moving; }
+  /// Mean specific force of the current quiet run, m/s².
+  const Eigen::Vector3d& mean_accel() const { return state_.accel_mean; }
+  const PositionStationaryParams& params() const { return params_; }
   const PositionStationaryState& state() const { return state_; }
-  void reset_state();
+  void set_state(const PositionStationaryState& state) { state_ = state; }
+  void reset_state() { state_ = {}; }
 
 private:
-  void evaluate(TimeNs t);
+  void break_quiet_run(TimeNs t);
 
   PositionStationaryParams params_;
   PositionStationaryState state_;
-  SampleWindow<Eigen::Vector3d> accel_;
-  SampleWindow<Eigen::Vector3d> position_;
 };
-
-/// True when every sample of `w` is within `limit` (per axis) of the window's mean.
-bool window_within(const SampleWindow<Eigen::Vector3d>& w, double limit, Eigen::Vector3d* mean);
 
 } // namespace fastrack::fusion

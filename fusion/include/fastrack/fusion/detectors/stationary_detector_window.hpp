@@ -2,6 +2,8 @@
 // construction, so pushing never allocates (fusion does no allocation per sample).
 #pragma once
 
+#include <Eigen/Core>
+
 #include <cstddef>
 #include <stdexcept>
 #include <vector>
@@ -43,5 +45,27 @@ private:
   std::size_t head_ = 0;
   std::size_t size_ = 0;
 };
+
+/// True when every sample of `w` is within `limit` (per axis) of the window's mean;
+/// the mean goes to `mean` when given.
+inline bool window_within(const SampleWindow<Eigen::Vector3d>& w, double limit,
+                          Eigen::Vector3d* mean) {
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    m += w[i];
+  }
+  if (w.size() > 0) {
+    m /= static_cast<double>(w.size());
+  }
+  if (mean != nullptr) {
+    *mean = m;
+  }
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if ((w[i] - m).cwiseAbs().maxCoeff() >= limit) {
+      return false;
+    }
+  }
+  return true;
+}
 
 } // namespace fastrack::fusion

@@ -6,6 +6,7 @@
 // a position update with every balancer sample.
 #pragma once
 
+#include <fastrack/fusion/calibration/initial_rest.hpp>
 #include <fastrack/fusion/detectors/holder_watch.hpp>
 #include <fastrack/fusion/tracker.hpp>
 
@@ -40,9 +41,7 @@ struct EkfState {
   Eigen::Vector3d gyro_bias{0, 0, 0};
   Eigen::Vector3d accel_bias{0, 0, 0};
   Eigen::Matrix<double, 15, 15> cov = Eigen::Matrix<double, 15, 15>::Zero();
-  Eigen::Vector3d gyro_sum{0, 0, 0};
-  Eigen::Vector3d accel_sum{0, 0, 0};
-  long rest_samples = 0;
+  InitialRestEstimator initial_rest; ///< Rules 6-1..6-3 and the first tilt
   Eigen::Vector3d last_position{0, 0, 0};
 };
 

@@ -7,10 +7,10 @@
 // The balancer is not used: update_position() is ignored.
 #pragma once
 
-#include <fastrack/fusion/calibration/gyro_calibration.hpp>
+#include <fastrack/fusion/calibration/initial_rest.hpp>
 #include <fastrack/fusion/detectors/fastening_detector.hpp>
 #include <fastrack/fusion/detectors/fastening_detector_mag.hpp>
-#include <fastrack/fusion/detectors/holder_detector.hpp>
+#include <fastrack/fusion/detectors/holder_watch.hpp>
 #include <fastrack/fusion/detectors/stationary_detector.hpp>
 #include <fastrack/fusion/tracker.hpp>
 
@@ -87,8 +87,8 @@ private:
   ImuStationaryDetector stationary_;
   AccelFasteningDetector fastening_;
   MagFasteningDetector fastening_mag_;
-  GyroBiasEstimator gyro_bias_;
-  std::optional<HolderDetector> holder_;
+  InitialRestEstimator initial_rest_;
+  HolderWatch holder_; ///< the trackers' one holder watch, here without a position
   SampleWindow<Eigen::Vector3d> recent_accel_; ///< tool frame, for the departure lookback
   SampleWindow<ImuMagHistory> history_;        ///< for the fastening rollback
   TrackerInit init_{};

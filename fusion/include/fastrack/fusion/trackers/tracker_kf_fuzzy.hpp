@@ -9,7 +9,7 @@
 // full orientation correction at each identified bolt (5-19, Rule 5-12).
 #pragma once
 
-#include <fastrack/fusion/calibration/gyro_calibration.hpp>
+#include <fastrack/fusion/calibration/initial_rest.hpp>
 #include <fastrack/fusion/detectors/fastening_detector.hpp>
 #include <fastrack/fusion/detectors/holder_watch.hpp>
 #include <fastrack/fusion/detectors/stationary_detector_fuzzy.hpp>
@@ -87,7 +87,7 @@ private:
   FuzzyStationaryDetector stationary_;
   AccelFasteningDetector fastening_;
   KfFuzzyBoltIdentifier bolts_;
-  GyroBiasEstimator gyro_bias_;
+  InitialRestEstimator initial_rest_;
   std::vector<bool> fastened_;
   TrackState out_;
   std::vector<BoltEvent> events_;

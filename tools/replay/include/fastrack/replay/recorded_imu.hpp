@@ -2,7 +2,7 @@
 // per packet, each packet due at the time of the chunk that completed it.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/time.hpp>
 #include <fastrack/protocol/gx2.hpp>
 
 #include <cstdint>

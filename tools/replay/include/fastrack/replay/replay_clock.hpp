@@ -3,7 +3,7 @@
 // starts. Every device of the replay asks it; none keeps its own.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/time.hpp>
 
 #include <chrono>
 

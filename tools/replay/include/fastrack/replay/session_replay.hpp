@@ -3,7 +3,7 @@
 // operator's attempts against a simulated tool controller.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/time.hpp>
 #include <fastrack/replay/fault_plan.hpp>
 
 #include <cstdint>

@@ -8,7 +8,7 @@
 // its window ends (what H4's acceptance scoring reads; keep the field names).
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/time.hpp>
 #include <fastrack/replay/replay_clock.hpp>
 #include <fastrack/toolsim/tool_simulator.hpp>
 

@@ -4,6 +4,7 @@
 // and the orientation correction at the identified bolt (§4, 5-19).
 #pragma once
 
+#include <fastrack/fusion/pse_gate.hpp>
 #include <fastrack/fusion/station_model.hpp>
 #include <fastrack/fusion/tracker.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_params.hpp>
@@ -12,14 +13,6 @@
 #include <vector>
 
 namespace fastrack::fusion {
-
-/// (5-16) PSE_n = | ‖P − B_n‖ − ‖L‖ |.
-double position_sensor_error(const Eigen::Vector3d& tracked_point, const Eigen::Vector3d& bolt,
-                             const Eigen::Vector3d& tip_offset);
-
-/// (5-17) bolts with PSE_n ≤ MPSE + MMU, in index order (replaces `out`).
-void gate_candidates(const Eigen::Vector3d& tracked_point, const StationModel& station,
-                     double limit_m, std::vector<BoltIndex>& out);
 
 /// Particle i takes orientation q at a bolt, re-spread at a tenth of the noise the
 /// process adds over one window (§4), and its window comparison starts afresh.

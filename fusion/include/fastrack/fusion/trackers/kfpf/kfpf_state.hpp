@@ -3,8 +3,10 @@
 // the random source. `KfPf::set_state()` can put the filter anywhere.
 #pragma once
 
+#include <fastrack/fusion/calibration/initial_rest.hpp>
 #include <fastrack/fusion/detectors/holder_watch.hpp>
 #include <fastrack/fusion/detectors/rundown_arbiter.hpp>
+#include <fastrack/fusion/detectors/stationary_detector_position.hpp>
 #include <fastrack/fusion/tracker.hpp>
 #include <fastrack/fusion/trackers/kfpf/balancer_drift.hpp>
 #include <fastrack/fusion/trackers/kfpf/heading_consistency.hpp>
@@ -83,19 +85,13 @@ struct KfPfState {
   Eigen::Vector3d last_position{0, 0, 0};
   TimeNs t_last_position = 0;
 
-  // Rules 6-1..6-3 and the tilt of the first rest.
-  Eigen::Vector3d gyro_sum{0, 0, 0};
-  Eigen::Vector3d accel_sum{0, 0, 0};
-  long bias_samples = 0;
+  // Rules 6-1..6-3 and the tilt of the first rest; gyro_bias is its bias once over.
+  InitialRestEstimator initial_rest;
   Eigen::Vector3d gyro_bias{0, 0, 0};
   Eigen::Vector3d previous_gyro{0, 0, 0};
 
-  // Rule 6-4: quiet run since t_quiet, with its running means.
-  TimeNs t_quiet = 0;
-  Eigen::Vector3d quiet_accel_mean{0, 0, 0};
-  long quiet_accel_n = 0;
-  Eigen::Vector3d quiet_position_mean{0, 0, 0};
-  long quiet_position_n = 0;
+  // Rule 6-4; `stationary` and `imu_moving` are its latest verdicts.
+  PositionStationaryDetector rest;
   bool stationary = false;
   bool knocked = false; ///< within a knock's impulse (KfPfParams::impulse_jerk)
   TimeNs knocked_until = 0;

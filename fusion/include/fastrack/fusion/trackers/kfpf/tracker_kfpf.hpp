@@ -50,7 +50,6 @@ private:
   void apply_process_noise(double dt);
   double tip_spread() const;
   void end_window();
-  void detect_stationary_imu(const Eigen::Vector3d& omega, const Eigen::Vector3d& force, TimeNs t);
   void publish(TimeNs t);
   double noise_scale() const;
   bool track_saturation(const Eigen::Vector3d& raw_gyro);

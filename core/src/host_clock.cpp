@@ -1,4 +1,4 @@
-#include <fastrack/protocol/host_clock.hpp>
+#include <fastrack/core/host_clock.hpp>
 
 #include <atomic>
 #include <cmath>

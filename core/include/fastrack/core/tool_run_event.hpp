@@ -1,12 +1,12 @@
 // What the tightening-tool controller reported, as the tracker takes it
 // (wire.md §4 tool.log; stationd from drivers/toolctl). The controller knows
 // exactly when a rundown starts (RUNNING rises) and ends (its result): where it
-// says so, that defines the fastening (rundown_arbiter.hpp).
+// says so, that defines the fastening (fusion's rundown_arbiter.hpp).
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/track_state.hpp>
 
-namespace fastrack::fusion {
+namespace fastrack {
 
 enum class ToolRunKind {
   LinkUp,   ///< the controller answers
@@ -27,4 +27,4 @@ struct ToolRunEvent {
   int pset = 0;             ///< Result
 };
 
-} // namespace fastrack::fusion
+} // namespace fastrack

@@ -4,11 +4,11 @@
 // runs the devices faster than real time: then stationd sets a time scale X
 // once at start-up and the clock runs X times the steady clock from that
 // moment, so device timers, CAN arrivals, Modbus exchanges and the staleness
-// limits all stay in session time. It lives in drivers/protocol because that
-// is the one library every driver links; it reads a clock, it does no I/O.
+// limits all stay in session time. It lives in core/ with the seam types, which
+// every layer links; it reads a clock, it does no I/O.
 #pragma once
 
-#include <fastrack/fusion/types.hpp>
+#include <fastrack/core/time.hpp>
 
 #include <chrono>
 
