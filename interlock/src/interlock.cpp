@@ -321,6 +321,7 @@ void Interlock::start_cycle(CycleSource source) {
   result_hold_ = false;
   nok_hold_ = false;
   settled_bolt_ = kNoBolt;
+  blocked_bolt_ = kNoBolt;
   left_holder_ = source == CycleSource::Holder;
   anchor_pending_ = false;
   last_done_bolt_ = kNoBolt;
@@ -349,6 +350,7 @@ void Interlock::end_cycle(CycleSource source) {
   anchor_pending_ = false;
   pset_confirmed_ = false;
   settled_bolt_ = kNoBolt;
+  blocked_bolt_ = kNoBolt;
   // Keep enable as it is: evaluate() drops it and reports Disabled(NoCycle).
   const bool enabled = command_.enable;
   command_ = ToolCommand{};
@@ -407,6 +409,7 @@ std::span<const Event> Interlock::resume_cycle(TimeNs t, std::span<const int> ok
     result_hold_ = false;
     nok_hold_ = false;
     settled_bolt_ = kNoBolt;
+    blocked_bolt_ = kNoBolt;
     left_holder_ = false;
     last_done_bolt_ = kNoBolt;
     for (std::size_t i = 0; i < done_.size(); ++i) {

@@ -123,22 +123,34 @@ std::span<const Event> Interlock::update_track(const TrackState& track, TimeNs n
   return finish();
 }
 
-void Interlock::update_departure(bool fastening) {
-  if (settled_bolt_ == kNoBolt) {
-    return;
-  }
-  const bool outside = !tip_inside(targets_[static_cast<std::size_t>(settled_bolt_)], tip_,
-                                   params_.visit_exit_margin_m);
+bool Interlock::has_left(BoltIndex bolt, bool fastening, TimeNs dwell,
+                         TimeNs& outside_since) const {
+  const bool outside =
+      !tip_inside(targets_[static_cast<std::size_t>(bolt)], tip_, params_.visit_exit_margin_m);
   if (!outside || fastening) {
-    settled_outside_since_ = kNever; // still there, or the rundown's motion is not over
-    return;
+    outside_since = kNever; // still there, or the motion at the bolt is not over
+    return false;
   }
-  if (settled_outside_since_ == kNever) {
-    settled_outside_since_ = now_;
+  if (outside_since == kNever) {
+    outside_since = now_;
   }
-  if (now_ - settled_outside_since_ >= departure_ns_) {
-    settled_bolt_ = kNoBolt; // gone: a return to it is a new try
-    settled_outside_since_ = kNever;
+  if (now_ - outside_since < dwell) {
+    return false;
+  }
+  outside_since = kNever;
+  return true;
+}
+
+void Interlock::update_departure(bool fastening) {
+  // The bolt just fastened: a return to it after the tip has left is a new try.
+  if (settled_bolt_ != kNoBolt &&
+      has_left(settled_bolt_, fastening, departure_ns_, settled_outside_since_)) {
+    settled_bolt_ = kNoBolt;
+  }
+  // The bolt a visit was blocked at: likewise.
+  if (blocked_bolt_ != kNoBolt &&
+      has_left(blocked_bolt_, fastening, departure_ns_, blocked_outside_since_)) {
+    blocked_bolt_ = kNoBolt;
   }
 }
 
@@ -146,20 +158,9 @@ void Interlock::update_nok_hold(bool fastening) {
   if (!nok_hold_ || !cycle_active_) {
     return;
   }
-  // Left the bolt: outside its shape (+ the visit margin), with no fastening motion, for
-  // nok_departure_ms of valid samples. The return is the retry.
-  const bool outside = !tip_inside(targets_[static_cast<std::size_t>(due_bolt())], tip_,
-                                   params_.visit_exit_margin_m);
-  if (!outside || fastening) {
-    nok_outside_since_ = kNever;
-    return;
-  }
-  if (nok_outside_since_ == kNever) {
-    nok_outside_since_ = now_;
-  }
-  if (now_ - nok_outside_since_ >= nok_departure_ns_) {
+  // Left the bolt for nok_departure_ms of valid samples: the return is the retry.
+  if (has_left(due_bolt(), fastening, nok_departure_ns_, nok_outside_since_)) {
     nok_hold_ = false;
-    nok_outside_since_ = kNever;
   }
 }
 
@@ -180,10 +181,14 @@ void Interlock::update_visit() {
       best = d;
     }
   }
-  // A new visit at a bolt that is not the due one: block it, once per visit. The
+  // A new visit at a bolt that is not the due one: block it, once per visit (the tip
+  // back inside the bolt it was blocked at, before it has left it, is the same visit). The
   // bolt just fastened, before the tip has left it, is the visit that fastened it.
-  if (visit_ != kNoBolt && cycle_active_ && visit_ != due_bolt() && visit_ != settled_bolt_) {
+  if (visit_ != kNoBolt && cycle_active_ && visit_ != due_bolt() && visit_ != settled_bolt_ &&
+      visit_ != blocked_bolt_) {
     emit(EventKind::Blocked);
+    blocked_bolt_ = visit_;
+    blocked_outside_since_ = kNever;
   }
 }
 

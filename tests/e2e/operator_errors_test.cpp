@@ -95,7 +95,7 @@ void only_the_due_bolt_runs(ToolProtocol protocol) {
   std::size_t due = 0;
   std::size_t rundown = 0;
   std::map<std::string, std::string> ran_bolt; // the rundown's result_seq → the attempt's bolt
-  std::set<std::pair<std::string, std::string>> blocked_expected; // (at, due)
+  std::multiset<std::pair<std::string, std::string>> blocked_expected; // (at, due)
   for (std::size_t i = 0; i < attempt_lines.size(); ++i) {
     const JsonLine& line = attempt_lines[i];
     const TruthAttempt& truth = stack.attempts()[i];
@@ -150,15 +150,17 @@ void only_the_due_bolt_runs(ToolProtocol protocol) {
   const auto record = journal.cycle(*cycle);
   ASSERT_TRUE(record);
   EXPECT_NE(record->state, journal::CycleState::Complete) << "B6 and B7 are never fastened";
-  std::set<std::pair<std::string, std::string>> blocked_seen;
+  std::multiset<std::pair<std::string, std::string>> blocked_seen;
   for (const auto& e : journal.events(*cycle)) {
     if (e.kind == "Blocked") {
       blocked_seen.insert({e.bolt_at, e.bolt_due});
     }
   }
-  for (const auto& [at, due_bolt] : blocked_expected) {
-    EXPECT_TRUE(blocked_seen.count({at, due_bolt}))
-        << "no Blocked event with the operator at " << at << " and " << due_bolt << " due";
+  // One Blocked per visit at a wrong bolt (issue 12): the attempt's vibration, a bolt
+  // identification or an IMU fault during it is not a second visit.
+  for (const auto& pair : blocked_expected) {
+    EXPECT_EQ(blocked_seen.count(pair), blocked_expected.count(pair))
+        << "Blocked events with the operator at " << pair.first << " and " << pair.second << " due";
   }
   // Every rundown the controller ran is a fastening in the journal, OK ones included.
   const auto fastenings = journal.fastenings(*cycle);

@@ -25,9 +25,18 @@ TEST_F(InterlockTest, OutOfSequenceBoltIsBlockedOncePerVisit) {
   track(at(idx("B5")));
   ASSERT_EQ(count(EventKind::Blocked), 1);
   EXPECT_EQ(find(EventKind::Blocked)->bolt_at, idx("B5"));
-  // Leave and come back: a new visit.
+  // Back at B3 after B5: a new visit. B5 again at once is the same visit (the tip has not
+  // been away from it for departure_ms); after a real leaving it is a new one.
   track(away());
   track(at(idx("B3")));
+  EXPECT_EQ(count(EventKind::Blocked), 1);
+  track(at(idx("B5")));
+  EXPECT_EQ(count(EventKind::Blocked), 1);
+  track(away());
+  track(at(idx("B5")));
+  EXPECT_EQ(count(EventKind::Blocked), 0);
+  leave();
+  track(at(idx("B5")));
   EXPECT_EQ(count(EventKind::Blocked), 1);
   EXPECT_FALSE(il.command().enable);
 }

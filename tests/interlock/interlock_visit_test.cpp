@@ -90,6 +90,39 @@ TEST_F(VisitTest, AShortExcursionIsNotALeavingButALongOneIs) {
   EXPECT_EQ(blocked, 1);
 }
 
+// Issue 12: a visit at a wrong bolt is one Blocked until the tip has left that bolt, whatever
+// the samples in between say: invalid ones (an IMU fault, a re-anchor), an estimate swinging
+// out and back (the attempt's vibration), or out with fastening motion. Only departure_ms of
+// valid, calm samples away is a leaving.
+TEST_F(VisitTest, ABlockedVisitIsOneEventUntilTheTipHasLeft) {
+  arm();
+  rundown(true); // B2 due
+  leave();
+  sample(at(idx("B4")));
+  ASSERT_EQ(blocked, 1);
+  TrackState lost = at(idx("B4"));
+  lost.valid = false;
+  for (int i = 0; i < 30; ++i) { // 300 ms without a valid estimate
+    sample(lost);
+  }
+  sample(at(idx("B4")));
+  for (int i = 0; i < 40; ++i) { // the estimate 50 mm out for 400 ms, calm
+    sample(at_point(off(*this, idx("B4"), 0.05)));
+  }
+  sample(at(idx("B4")));
+  for (int i = 0; i < 100; ++i) { // out for a second, but shaking: the attempt goes on
+    sample(fastening_at(off(*this, idx("B4"), 0.05)));
+  }
+  sample(at(idx("B4")));
+  EXPECT_EQ(blocked, 1) << "one visit";
+  EXPECT_EQ(il.status().bolt_at, idx("B4"));
+  leave(); // really gone
+  sample(at(idx("B4")));
+  ASSERT_EQ(blocked, 2);
+  EXPECT_EQ(blocked_events[1].bolt_at, idx("B4"));
+  EXPECT_EQ(blocked_events[1].bolt_due, idx("B2"));
+}
+
 TEST_F(VisitTest, ANokKeepsTheBoltDueAndNothingIsBlocked) {
   arm();
   rundown(false);

@@ -36,18 +36,21 @@
 // fresh sample between. Other updates only clear (a fresh sample); one late arrival, or a
 // backlog read after a stall, never raises a staleness fault.
 // Visits and hysteresis: Blocked is emitted once per visit at a bolt that is not
-// due; the bolt whose result (OK or NOK) just came does not count as visited anew
-// until the tip has been away from it for departure_ms (the estimate swings out and
-// back as a rundown ends). Enable, once given at the due bolt, holds until the tip is
-// outside enable_exit_factor × its shape, or outside the shape proper (or the angle, or
-// unambiguous) for enable_exit_dwell_ms; it is given only inside the shape itself.
-// NOK: the tool stays disabled after a NOK until the tip has left the bolt
-// (nok_departure_ms outside it); the return is the retry, counted against nok_retries. Past them
-// the NokLimit alarm needs SupervisorAcknowledge, which also gives the bolt fresh retries. Alarms
-// (Bypass, RunningDisabled) latch until AlarmAcknowledge. Holder: lifting the tool starts a cycle;
-// seating it ends one, unless the cycle has seen neither a lift nor an enable (a cycle started by
-// command, or resumed, with the tool already seated is not ended by the seat being recognised).
-// Resume after a restart: the tracker knows nothing of the pose; the cycle waits
+// due. A visit lasts until the tip has left the bolt: departure_ms of valid samples outside
+// its shape (+ visit_exit_margin_m) with no fastening motion. Invalid samples (an IMU fault,
+// the tracker re-anchoring) and an estimate that swings out and back (a rundown's or an
+// attempt's vibration, a bolt identification's correction) are not a leaving, so the
+// decision does not depend on how the samples were timed (a replay at xN gives the same
+// Blocked events). The bolt whose OK just came is the visit that fastened it, likewise. Enable,
+// once given at the due bolt, holds until the tip is outside enable_exit_factor × its shape, or
+// outside the shape proper (or the angle, or unambiguous) for enable_exit_dwell_ms; it is given
+// only inside the shape itself. NOK: the tool stays disabled after a NOK until the tip has left the
+// bolt (nok_departure_ms outside it); the return is the retry, counted against nok_retries. Past
+// them the NokLimit alarm needs SupervisorAcknowledge, which also gives the bolt fresh retries.
+// Alarms (Bypass, RunningDisabled) latch until AlarmAcknowledge. Holder: lifting the tool starts a
+// cycle; seating it ends one, unless the cycle has seen neither a lift nor an enable (a cycle
+// started by command, or resumed, with the tool already seated is not ended by the seat being
+// recognised). Resume after a restart: the tracker knows nothing of the pose; the cycle waits
 // (AnchorPending) until the tool is seated in its holder or the caller reports a bolt
 // identified by the tracker (anchor_at_bolt(); the operator is asked for the last done).
 #pragma once
@@ -180,6 +183,9 @@ private:
   void request_pset();
   void end_rundown();
   void update_visit();
+  /// Whether the tip has left `bolt`: outside its shape (+ visit_exit_margin_m) with no
+  /// fastening motion for `dwell` of valid samples, timed from `outside_since`.
+  bool has_left(BoltIndex bolt, bool fastening, TimeNs dwell, TimeNs& outside_since) const;
   void update_departure(bool fastening);
   void update_nok_hold(bool fastening);
   void merge_links(const LinkTimes& links);
@@ -261,6 +267,9 @@ private:
   /// The bolt whose OK advanced the sequence, while the tip has not yet left it.
   BoltIndex settled_bolt_ = kNoBolt;
   TimeNs settled_outside_since_ = kNever;
+  /// The bolt not due whose visit was Blocked, while the tip has not yet left it.
+  BoltIndex blocked_bolt_ = kNoBolt;
+  TimeNs blocked_outside_since_ = kNever;
 
   LinkTimes links_;
   TimeNs now_ = kNever;
