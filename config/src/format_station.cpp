@@ -89,6 +89,7 @@ void write_tuning(std::string& out, const TrackerConfig& tracker,
   out += "balancer_stale_ms = " + toml_float(interlock.balancer_stale_ms) + "\n";
   out += "tool_stale_ms = " + toml_float(interlock.tool_stale_ms) + "\n";
   out += "nok_retries = " + std::to_string(interlock.nok_retries) + "\n";
+  out += "rework_pset = " + std::to_string(interlock.rework_pset) + "\n";
   out += "resume_open_cycle = " + toml_bool(interlock.resume_open_cycle) + "\n";
   out += "watchdog_period_ms = " + toml_float(interlock.watchdog_period_ms) + "\n";
   out += "enable_exit_factor = " + toml_float(interlock.enable_exit_factor) + "\n";

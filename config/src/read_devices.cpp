@@ -155,7 +155,15 @@ void read_balancer(SectionReader section, BalancerConfig& balancer) {
   require_positive(section, "max_error", balancer.max_error, "m");
   section.get("sync_producer", balancer.sync_producer);
   section.get("heartbeat_timeout_ms", balancer.heartbeat_timeout_ms);
-  require_positive(section, "heartbeat_timeout_ms", balancer.heartbeat_timeout_ms, "ms");
+  if (!(balancer.heartbeat_timeout_ms > kHeartbeatProducerMs &&
+        balancer.heartbeat_timeout_ms <= kHeartbeatTimeoutMaxMs)) {
+    section.fail("heartbeat_timeout_ms",
+                 "expected a value in (" + show(kHeartbeatProducerMs) + ", " +
+                     show(kHeartbeatTimeoutMaxMs) +
+                     "] ms: longer than the encoders' heartbeat period, short enough that "
+                     "the tool is off within 300 ms of the last heartbeat; found " +
+                     show(balancer.heartbeat_timeout_ms));
+  }
   section.finish();
 }
 

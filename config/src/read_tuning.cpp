@@ -74,6 +74,8 @@ void read_interlock(SectionReader section, InterlockConfig& interlock) {
   require_positive(section, "tool_stale_ms", interlock.tool_stale_ms, "ms");
   section.get("nok_retries", interlock.nok_retries);
   require_range(section, "nok_retries", interlock.nok_retries, 0, 100);
+  section.get("rework_pset", interlock.rework_pset);
+  require_range(section, "rework_pset", interlock.rework_pset, 0, 999); // PSET_SELECT; 0 none
   section.get("resume_open_cycle", interlock.resume_open_cycle);
   section.get("watchdog_period_ms", interlock.watchdog_period_ms);
   // wire.md §3: WATCHDOG is incremented at least every 250 ms (1 s timeout).

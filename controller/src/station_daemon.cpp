@@ -504,7 +504,7 @@ void StationDaemon::journal_event(const interlock::Event& e) {
   default:
     break;
   }
-  if (e.kind == K::Blocked || e.kind == K::Alarm || e.kind == K::Fault ||
+  if (e.kind == K::Blocked || e.kind == K::Reworked || e.kind == K::Alarm || e.kind == K::Fault ||
       e.kind == K::FaultCleared || e.kind == K::AlarmAcknowledged || e.kind == K::FasteningResult ||
       e.kind == K::CycleStarted || e.kind == K::CycleCompleted || e.kind == K::CycleAborted ||
       e.kind == K::BoltSkipped || e.kind == K::AnchorNeeded || e.kind == K::Anchored) {

@@ -65,6 +65,11 @@ std::string describe(const Event& e, const config::Station& station) {
            std::to_string(e.result.requested_pset);
     }
     break;
+  case EventKind::Reworked:
+    s += ": " + at + " loosened with rework Pset " + std::to_string(e.result.requested_pset) +
+         " after NOK " + std::to_string(e.result.attempt) + ": " + (e.result.ok ? "OK" : "NOK") +
+         (e.result.ok ? ", the retry follows with its own Pset" : ", loosen again");
+    break;
   case EventKind::Blocked:
     s += ": tip at " + at + ", due " + due + position_text(e, station);
     break;

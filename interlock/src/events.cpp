@@ -22,6 +22,8 @@ const char* to_string(EventKind k) {
     return "RundownStarted";
   case EventKind::FasteningResult:
     return "FasteningResult";
+  case EventKind::Reworked:
+    return "Reworked";
   case EventKind::Blocked:
     return "Blocked";
   case EventKind::Alarm:

@@ -320,6 +320,7 @@ void Interlock::start_cycle(CycleSource source) {
   armed_position_ = -1;
   result_hold_ = false;
   nok_hold_ = false;
+  rework_pending_ = false;
   settled_bolt_ = kNoBolt;
   blocked_bolt_ = kNoBolt;
   left_holder_ = source == CycleSource::Holder;
@@ -347,6 +348,7 @@ void Interlock::end_cycle(CycleSource source) {
   // then recorded (unattributed) without a RunningDisabled alarm.
   result_hold_ = false;
   nok_hold_ = false;
+  rework_pending_ = false;
   anchor_pending_ = false;
   pset_confirmed_ = false;
   settled_bolt_ = kNoBolt;
@@ -366,6 +368,8 @@ void Interlock::advance() {
     }
   }
   nok_count_ = 0;
+  nok_hold_ = false;
+  rework_pending_ = false;
   if (position_ < 0) {
     end_cycle(CycleSource::Sequence);
     return;
@@ -378,7 +382,8 @@ void Interlock::request_pset() {
   const BoltTarget& target = targets_[static_cast<std::size_t>(bolt)];
   command_.bolt = bolt;
   command_.sequence_index = position_;
-  command_.pset = target.pset;
+  // The rework run keeps the bolt's torque target: the loosen program has its own.
+  command_.pset = rework_pending_ ? params_.config.rework_pset : target.pset;
   command_.torque_cnm = target.torque_cnm;
   pset_confirmed_ = false;
   emit(EventKind::PsetRequested);
@@ -408,6 +413,7 @@ std::span<const Event> Interlock::resume_cycle(TimeNs t, std::span<const int> ok
     armed_position_ = -1;
     result_hold_ = false;
     nok_hold_ = false;
+    rework_pending_ = false;
     settled_bolt_ = kNoBolt;
     blocked_bolt_ = kNoBolt;
     left_holder_ = false;

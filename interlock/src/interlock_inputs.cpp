@@ -279,7 +279,10 @@ std::span<const Event> Interlock::update_tool_result(const ToolResult& result) {
   end_rundown();
   armed_position_ = -1;
 
-  Event& e = emit(EventKind::FasteningResult);
+  // The run after a NOK with the rework Pset selected loosened the joint: not an attempt.
+  const bool rework_run =
+      rework_pending_ && cycle_active_ && position >= 0 && position == position_;
+  Event& e = emit(rework_run ? EventKind::Reworked : EventKind::FasteningResult);
   ResultRecord& r = e.result;
   r.tool_ok = result.ok;
   r.pset = result.pset;
@@ -298,19 +301,34 @@ std::span<const Event> Interlock::update_tool_result(const ToolResult& result) {
     return finish(); // else: the rundown of a cycle that was stopped meanwhile
   }
   const BoltTarget& target = targets_[static_cast<std::size_t>(due_bolt())];
+  // Enable drops with every result (wire.md §3) and returns only with a
+  // tracker sample after it that shows no fastening motion.
+  result_hold_ = true;
+  e.bolt_at = due_bolt(); // the rundown started inside its tolerance
+  if (rework_run) {
+    const int rework = params_.config.rework_pset;
+    r.attributed = true;
+    r.requested_pset = rework;
+    r.torque_target_cnm = target.torque_cnm;
+    r.attempt = nok_count_; // the NOK it loosened
+    r.ok = result.ok && result.pset == rework;
+    if (result.pset != rework) {
+      raise(FaultKind::ConfigMismatch);
+    } else if (r.ok) {
+      rework_pending_ = false; // loosened: the bolt's own Pset for the retry
+      request_pset();
+    }
+    return finish();
+  }
   const bool pset_ok = result.pset == target.pset;
   r.attributed = true;
   r.requested_pset = target.pset;
   r.torque_target_cnm = target.torque_cnm;
   r.attempt = nok_count_ + 1;
   r.ok = result.ok && pset_ok;
-  e.bolt_at = due_bolt(); // the rundown started inside its tolerance
   if (!pset_ok) {
     raise(FaultKind::ConfigMismatch);
   }
-  // Enable drops with every result (wire.md §3) and returns only with a
-  // tracker sample after it that shows no fastening motion.
-  result_hold_ = true;
   if (r.ok) {
     done_[static_cast<std::size_t>(position_)] = 1;
     settled_bolt_ = due_bolt();
@@ -318,10 +336,16 @@ std::span<const Event> Interlock::update_tool_result(const ToolResult& result) {
     advance();
   } else {
     ++nok_count_;
-    // The operator takes the tool off the bolt before the retry: it stays disabled (and
-    // the visit there is the same visit) until the tip has left the bolt.
-    nok_hold_ = true;
-    nok_outside_since_ = kNever;
+    if (params_.config.rework_pset > 0) {
+      // The joint is loosened at the bolt first: the rework Pset, then enable there.
+      rework_pending_ = true;
+      request_pset();
+    } else {
+      // The operator takes the tool off the bolt before the retry: it stays disabled (and
+      // the visit there is the same visit) until the tip has left the bolt.
+      nok_hold_ = true;
+      nok_outside_since_ = kNever;
+    }
     if (nok_count_ > params_.config.nok_retries) {
       raise_alarm(AlarmKind::NokLimit);
     }

@@ -3,6 +3,7 @@
 #include "devices_testkit.hpp"
 
 #include <fastrack/balancer/balancer_node.hpp>
+#include <fastrack/config/station.hpp>
 
 #include <boost/asio/steady_timer.hpp>
 #include <gtest/gtest.h>
@@ -98,6 +99,9 @@ struct BusHarness {
       throw std::runtime_error("vcan did not start: " + vcan.stderr_text());
     }
     geometry.pivot = {0.1, 0.2, 2.2};
+    // The station's consumer time (issue 12: short enough for tool off ≤ 300 ms).
+    geometry.heartbeat_timeout =
+        static_cast<TimeNs>(config::BalancerConfig{}.heartbeat_timeout_ms * 1e6);
     const std::string spec = "unix:" + sock.string();
     encoders = std::make_unique<SimulatedEncoders>(io, spec, geometry);
     balancer::BalancerNodeParams params;
@@ -159,7 +163,7 @@ TEST(BalancerNode, BootsTheNodesAndAssemblesPositionsFromTpdo2) {
   }
 }
 
-TEST(BalancerNode, LostHeartbeatMakesThePositionInvalidWithin300ms) {
+TEST(BalancerNode, LostHeartbeatMakesThePositionInvalidAfterTheConsumerTime) {
   BusHarness h;
   ASSERT_TRUE(h.become_valid());
   const std::size_t mark = h.events.size();
@@ -171,10 +175,11 @@ TEST(BalancerNode, LostHeartbeatMakesThePositionInvalidWithin300ms) {
   const TimeNs last_heard = h.heartbeat_arrival[1];
   const TimeNs delivery = last_heard - last_sent;
   ASSERT_GE(delivery, 0);
-  // Invalid exactly when the last heartbeat is 300 ms old, counted from the frames.
-  EXPECT_LE(e->t - last_heard, 300 * kMs);
-  EXPECT_GE(e->t - last_heard, 300 * kMs - kMs);
-  EXPECT_LE(e->t - last_sent, 300 * kMs + delivery);
+  // Invalid exactly when the last heartbeat is the consumer time old, counted from the frames.
+  const TimeNs consumer = h.geometry.heartbeat_timeout;
+  EXPECT_LE(e->t - last_heard, consumer);
+  EXPECT_GE(e->t - last_heard, consumer - kMs);
+  EXPECT_LE(e->t - last_sent, consumer + delivery);
   EXPECT_GE(e->detected, e->t);
   std::cout << "heartbeat lost: reported " << seconds(e->t - last_sent) * 1e3
             << " ms after the last heartbeat was sent, noticed "

@@ -66,7 +66,7 @@ Station unusual_station() {
   s.tool.modbus.unit = 17;
   s.tool.open_protocol = {2, 7.5, LinkAcks::Off, 12, 3};
   s.tracker = {"ekf", 64, false, 1234567890123ULL};
-  s.interlock = {40.0, 80.0, 400.0, 5, false, 50.0, 1.25, 80.0, 7};
+  s.interlock = {40.0, 80.0, 400.0, 5, 42, false, 50.0, 1.25, 80.0, 7};
   s.realtime_priority = 0;
   s.plant = PlantConfig{"mqtts://mqtt.plant.example:8884",
                         "line4-st7",

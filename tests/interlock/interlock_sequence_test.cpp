@@ -284,6 +284,76 @@ TEST_F(InterlockTest, CommandStartsAndStopsTheCycle) {
   EXPECT_EQ(il.command().pset, 0);
 }
 
+// Issue 12: with a rework (loosen) Pset configured, a NOK is loosened at the same bolt
+// before the retry: the tool stays disabled until that Pset is read back, is enabled there
+// without the tip leaving, the loosen run is a Reworked event (not an attempt; tried again
+// while NOK), and the bolt's own Pset comes back for the retry, which counts.
+TEST_F(InterlockTest, WithAReworkPsetANokIsLoosenedAtTheBoltBeforeTheRetry) {
+  station.interlock.rework_pset = 90;
+  il = Interlock(station);
+  arm();
+  rundown(false); // NOK at B1
+  ASSERT_EQ(count(EventKind::FasteningResult), 1);
+  EXPECT_EQ(find(EventKind::FasteningResult)->result.attempt, 1);
+  EXPECT_EQ(il.command().pset, 90);
+  EXPECT_EQ(count(EventKind::PsetRequested), 1);
+  track(at(idx("B1")));
+  EXPECT_FALSE(il.command().enable);
+  EXPECT_EQ(il.status().reason, DisableReason::PsetPending);
+  readback();
+  track(at(idx("B1"))); // still on the bolt: no leaving needed
+  ASSERT_TRUE(il.command().enable) << to_string(il.status().reason);
+  EXPECT_EQ(il.command().bolt, idx("B1"));
+
+  rundown(false); // the loosening failed: loosen again, still with the rework Pset
+  ASSERT_EQ(count(EventKind::Reworked), 1);
+  EXPECT_EQ(count(EventKind::FasteningResult), 0);
+  EXPECT_FALSE(find(EventKind::Reworked)->result.ok);
+  EXPECT_EQ(il.command().pset, 90);
+  track(at(idx("B1")));
+  ASSERT_TRUE(il.command().enable);
+  rundown(true); // loosened
+  ASSERT_EQ(count(EventKind::Reworked), 1);
+  const Event& w = *find(EventKind::Reworked);
+  EXPECT_TRUE(w.result.ok);
+  EXPECT_EQ(w.result.requested_pset, 90);
+  EXPECT_EQ(w.result.attempt, 1) << "the NOK it loosened";
+  EXPECT_EQ(w.bolt_at, idx("B1"));
+  EXPECT_EQ(il.command().pset, 10) << "B1's own Pset for the retry";
+  EXPECT_EQ(il.status().nok_count, 1);
+  track(at(idx("B1")));
+  EXPECT_FALSE(il.command().enable);
+  readback();
+  track(at(idx("B1")));
+  ASSERT_TRUE(il.command().enable);
+  rundown(true); // the retry
+  ASSERT_EQ(count(EventKind::FasteningResult), 1);
+  EXPECT_TRUE(find(EventKind::FasteningResult)->result.ok);
+  EXPECT_EQ(find(EventKind::FasteningResult)->result.attempt, 2);
+  EXPECT_EQ(il.status().due_bolt, idx("B2"));
+  EXPECT_EQ(il.command().pset, 11);
+}
+
+// A rework run that reports another Pset than the rework one: the controller is not doing
+// what was selected, a latched mismatch.
+TEST_F(InterlockTest, AReworkRunWithTheWrongPsetIsAMismatch) {
+  station.interlock.rework_pset = 90;
+  il = Interlock(station);
+  arm();
+  rundown(false);
+  readback();
+  track(at(idx("B1")));
+  ASSERT_TRUE(il.command().enable);
+  tool_running = true;
+  status();
+  tool_running = false;
+  status();
+  result(true, -80); // pset 10, B1's own
+  EXPECT_EQ(count(EventKind::Reworked), 1);
+  EXPECT_TRUE(has_fault(FaultKind::ConfigMismatch));
+  EXPECT_FALSE(il.command().enable);
+}
+
 TEST_F(InterlockTest, ResumesAtTheFirstBoltNotOk) {
   track(away());
   const int ok[] = {0, 1};

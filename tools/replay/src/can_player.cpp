@@ -42,6 +42,20 @@ void CanPlayer::release(int rule) {
   rules_.erase(rule);
 }
 
+std::optional<std::chrono::system_clock::time_point>
+CanPlayer::last_sent(const FrameRule& matching) const {
+  std::optional<std::chrono::system_clock::time_point> last;
+  protocol::CanFrame probe;
+  for (std::uint32_t id = 0; id < sent_at_.size(); ++id) {
+    probe.id = id;
+    if (sent_at_[id] != std::chrono::system_clock::time_point{} && matching(probe) &&
+        (!last || sent_at_[id] > *last)) {
+      last = sent_at_[id];
+    }
+  }
+  return last;
+}
+
 void CanPlayer::arm() {
   if (done()) {
     return;
@@ -62,6 +76,9 @@ void CanPlayer::arm() {
       }
       endpoint_->send(frame);
       ++sent_;
+      if (!frame.extended && frame.id < sent_at_.size()) {
+        sent_at_[frame.id] = std::chrono::system_clock::now();
+      }
     }
     arm();
   });

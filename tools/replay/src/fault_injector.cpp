@@ -80,12 +80,20 @@ void FaultInjector::begin(Active& fault) {
   case FaultKind::ImuStop:
     targets_.gx2->set_silent(true);
     break;
-  case FaultKind::HeartbeatStop:
-    fault.can_rule = targets_.can->withhold([node = f.node](const protocol::CanFrame& frame) {
+  case FaultKind::HeartbeatStop: {
+    const CanPlayer::FrameRule heartbeat = [node = f.node](const protocol::CanFrame& frame) {
       return node ? (!frame.extended && frame.id == kHeartbeatBase + static_cast<unsigned>(*node))
                   : in_range(frame, kHeartbeatBase);
-    });
+    };
+    fault.can_rule = targets_.can->withhold(heartbeat);
+    // The stream stopped with the last heartbeat sent (up to a producer period before
+    // now): the drills measure the consumer's reaction from there.
+    if (const auto last = targets_.can->last_sent(heartbeat)) {
+      report(f, "begin", ",\"last_sent\":" + toolsim::wall_seconds(*last));
+      return;
+    }
     break;
+  }
   case FaultKind::TpdoStop:
     fault.can_rule = targets_.can->withhold(
         [](const protocol::CanFrame& frame) { return in_range(frame, kTpdo2Base); });
@@ -121,13 +129,14 @@ void FaultInjector::end(Active& fault) {
   report(f, "end");
 }
 
-void FaultInjector::report(const FaultSpec& spec, const char* phase) {
+void FaultInjector::report(const FaultSpec& spec, const char* phase, const std::string& extra) {
   ++applied_;
   std::string fields =
       std::string(",\"kind\":\"") + to_string(spec.kind) + "\",\"phase\":\"" + phase + "\"";
   if (spec.node) {
     fields += ",\"node\":" + std::to_string(*spec.node);
   }
+  fields += extra;
   events_ << "{\"t\":" << toolsim::wall_seconds_now() << ",\"event\":\"fault\"" << fields << "}"
           << std::endl;
   if (targets_.tool != nullptr) {

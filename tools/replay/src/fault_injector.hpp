@@ -15,6 +15,7 @@
 #include <list>
 #include <memory>
 #include <ostream>
+#include <string>
 #include <vector>
 
 namespace fastrack::replay {
@@ -44,7 +45,8 @@ private:
   void schedule(TimeNs at, const std::function<void()>& action);
   void begin(Active& fault);
   void end(Active& fault);
-  void report(const FaultSpec& spec, const char* phase);
+  /// One line on the replay's stdout and in the tool log; `extra`: more JSON fields.
+  void report(const FaultSpec& spec, const char* phase, const std::string& extra = {});
 
   boost::asio::io_context& io_;
   std::list<Active> faults_;

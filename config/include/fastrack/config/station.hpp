@@ -57,6 +57,16 @@ struct CalibrationConfig {
   bool operator==(const CalibrationConfig&) const = default;
 };
 
+/// The encoders' heartbeat producer period (wire.md §2): a consumer time must be longer,
+/// or a healthy node counts as lost between two heartbeats.
+inline constexpr double kHeartbeatProducerMs = 100.0;
+/// The longest consumer time that keeps issue 12's bound, tool off ≤ 300 ms after the
+/// balancer's last heartbeat: the loss is seen by the balancer's validity check (every
+/// 5 ms) and acted on by stationd's watchdog (every 10 ms), then the enable write; 250 ms
+/// leaves 50 ms for that and a loaded host. The default, 200 ms (two producer periods),
+/// leaves 100 ms and still lets a heartbeat be up to 100 ms late.
+inline constexpr double kHeartbeatTimeoutMaxMs = 250.0;
+
 struct BalancerConfig {
   std::string can = "socketcan:can0"; ///< "socketcan:IFACE" or "unix:PATH"
   int node_length = 0x11;
@@ -68,7 +78,8 @@ struct BalancerConfig {
   double sync_period_ms = 10.0;
   double max_error = 0.007;  ///< m, worst-case position error
   bool sync_producer = true; ///< stationd sends SYNC (off for replay)
-  double heartbeat_timeout_ms = 300.0;
+  /// CANopen heartbeat consumer time (CiA 301), see kHeartbeatTimeoutMaxMs.
+  double heartbeat_timeout_ms = 200.0;
 
   bool operator==(const BalancerConfig&) const = default;
 };
@@ -171,7 +182,10 @@ struct InterlockConfig {
   double imu_stale_ms = 70.0; // a loaded 2-core PC delivered pty bytes up to 57 ms late (issue 12)
   double balancer_stale_ms = 100.0;
   double tool_stale_ms = 500.0;
-  int nok_retries = 2;           ///< NOK retries before an alarm
+  int nok_retries = 2; ///< NOK retries before an alarm
+  /// After a NOK: the tool controller's rework (loosen) Pset, selected at the same bolt so
+  /// the joint is loosened there before the retry; 0: none, the tip must leave the bolt.
+  int rework_pset = 0;
   bool resume_open_cycle = true; ///< after a restart: resume (true) or restart the cycle
   double watchdog_period_ms = 100.0;
   /// Enable hysteresis: once enabled at the due bolt, the tool stays enabled out to this

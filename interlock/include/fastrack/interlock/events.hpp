@@ -21,6 +21,7 @@ enum class EventKind {
   Disabled,        ///< `reason` says why
   RundownStarted,  ///< RUNNING seen while enabled at the due bolt
   FasteningResult, ///< `result` holds the tool controller's verdict
+  Reworked,        ///< the rework (loosen) run after a NOK at `bolt_at`: `result` holds it
   Blocked,         ///< tip at `bolt_at`, which is not the due bolt `bolt_due`
   Alarm,           ///< `alarm` says which; latched until acknowledged
   AlarmAcknowledged,

@@ -35,24 +35,33 @@
 // check, at least stale_confirm_ms after the warning, that still finds it late with no
 // fresh sample between. Other updates only clear (a fresh sample); one late arrival, or a
 // backlog read after a stall, never raises a staleness fault.
-// Visits and hysteresis: Blocked is emitted once per visit at a bolt that is not
-// due. A visit lasts until the tip has left the bolt: departure_ms of valid samples outside
-// its shape (+ visit_exit_margin_m) with no fastening motion. Invalid samples (an IMU fault,
-// the tracker re-anchoring) and an estimate that swings out and back (a rundown's or an
+// Visits: Blocked is emitted once per visit at a bolt that is not due. A visit lasts
+// until the tip has left the bolt: departure_ms of valid samples outside its shape
+// (+ visit_exit_margin_m) with no fastening motion. Invalid samples (an IMU fault, the
+// tracker re-anchoring) and an estimate that swings out and back (a rundown's or an
 // attempt's vibration, a bolt identification's correction) are not a leaving, so the
 // decision does not depend on how the samples were timed (a replay at xN gives the same
-// Blocked events). The bolt whose OK just came is the visit that fastened it, likewise. Enable,
-// once given at the due bolt, holds until the tip is outside enable_exit_factor × its shape, or
-// outside the shape proper (or the angle, or unambiguous) for enable_exit_dwell_ms; it is given
-// only inside the shape itself. NOK: the tool stays disabled after a NOK until the tip has left the
-// bolt (nok_departure_ms outside it); the return is the retry, counted against nok_retries. Past
-// them the NokLimit alarm needs SupervisorAcknowledge, which also gives the bolt fresh retries.
-// Alarms (Bypass, RunningDisabled) latch until AlarmAcknowledge. Holder: lifting the tool starts a
-// cycle; seating it ends one, unless the cycle has seen neither a lift nor an enable (a cycle
-// started by command, or resumed, with the tool already seated is not ended by the seat being
-// recognised). Resume after a restart: the tracker knows nothing of the pose; the cycle waits
-// (AnchorPending) until the tool is seated in its holder or the caller reports a bolt
-// identified by the tracker (anchor_at_bolt(); the operator is asked for the last done).
+// Blocked events). The bolt whose OK just came is the visit that fastened it, likewise.
+//
+// Hysteresis: enable, once given at the due bolt, holds until the tip is outside
+// enable_exit_factor × its shape, or outside the shape proper (or the angle, or
+// unambiguous) for enable_exit_dwell_ms; it is given only inside the shape itself.
+//
+// NOK: the tool stays disabled after a NOK until the tip has left the bolt
+// (nok_departure_ms outside it); the return is the retry, counted against nok_retries.
+// With a rework_pset configured it stays disabled instead until that Pset is selected and
+// read back; the tool is then enabled at the same bolt for the rework (loosen) run, a
+// Reworked event (tried again while that run is NOK), and then the bolt's own Pset comes
+// back for the retry. Past nok_retries the NokLimit alarm needs SupervisorAcknowledge,
+// which also gives the bolt fresh retries.
+//
+// Alarms (Bypass, RunningDisabled) latch until AlarmAcknowledge. Holder: lifting the tool
+// starts a cycle; seating it ends one, unless the cycle has seen neither a lift nor an
+// enable (a cycle started by command, or resumed, with the tool already seated is not
+// ended by the seat being recognised). Resume after a restart: the tracker knows nothing
+// of the pose; the cycle waits (AnchorPending) until the tool is seated in its holder or
+// the caller reports a bolt identified by the tracker (anchor_at_bolt(); the operator is
+// asked for the last done).
 #pragma once
 
 #include <fastrack/config/station.hpp>
@@ -218,7 +227,8 @@ private:
   bool left_holder_ = false;                 ///< the tool was lifted (or enabled) during this cycle
   bool anchor_pending_ = false; ///< resumed: waiting for the holder or the last done bolt
   BoltIndex last_done_bolt_ = kNoBolt;
-  bool nok_hold_ = false; ///< NOK: disabled until the tip has left the bolt
+  bool nok_hold_ = false;       ///< NOK: disabled until the tip has left the bolt
+  bool rework_pending_ = false; ///< NOK with rework_pset: the loosen run comes first
   TimeNs nok_outside_since_ = kNever;
   TimeNs nok_departure_ns_ = 0;
 

@@ -10,11 +10,14 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include <array>
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +43,10 @@ public:
   using FrameRule = std::function<bool(const protocol::CanFrame&)>;
   int withhold(FrameRule rule);
   void release(int rule);
+  /// When the last frame with an 11-bit id for which `matching` is true was handed to the
+  /// bus (wall clock), none if no such frame was sent: a drill measures from the last
+  /// heartbeat a node really sent, not from the moment the fault began.
+  std::optional<std::chrono::system_clock::time_point> last_sent(const FrameRule& matching) const;
 
   std::uint64_t frames_sent() const { return sent_; }
   std::uint64_t frames_withheld() const { return withheld_; }
@@ -61,6 +68,8 @@ private:
   std::uint64_t heard_ = 0;
   std::uint64_t withheld_ = 0;
   std::map<int, FrameRule> rules_;
+  /// Per 11-bit id: the wall time of its last frame sent (epoch 0: none yet).
+  std::array<std::chrono::system_clock::time_point, 0x800> sent_at_{};
   int next_rule_ = 0;
   std::shared_ptr<int> life_ = std::make_shared<int>(0);
 };
