@@ -276,10 +276,20 @@ void StationDaemon::on_position(const PositionSample& sample) {
 
 void StationDaemon::on_balancer_event(const balancer::BalancerEvent& event) {
   using K = balancer::BalancerEventKind;
+  using S = protocol::Validity::Status;
   if (event.kind == K::Valid) {
     balancer_valid_ = true;
+    balancer_lost_ = false;
   } else if (event.kind == K::Invalid || event.kind == K::BusLost) {
     balancer_valid_ = false;
+    // A node lost or not operational reaches the interlock at its next update (issue 12:
+    // tool off ≤ 300 ms after the last heartbeat); a stale position is left to its own
+    // staleness check, which a backlog read after a stall does not trip.
+    // (A lost bus stops the positions: that is the staleness check's, too.)
+    if (event.kind == K::Invalid) {
+      balancer_lost_ =
+          event.validity.status == S::HeartbeatLost || event.validity.status == S::NotOperational;
+    }
   }
   log_line(std::string("balancer: ") + balancer::to_string(event.kind) +
            (event.detail.empty() ? "" : ": " + event.detail));
@@ -546,6 +556,7 @@ interlock::LinkTimes StationDaemon::links() const {
   interlock::LinkTimes l;
   l.imu = imu_streaming_ ? last_imu_ : interlock::kNever;
   l.balancer = balancer_valid_ ? last_position_ : interlock::kNever;
+  l.balancer_lost = balancer_lost_;
   const TimeNs tool = tool_ ? tool_->last_good_exchange() : 0;
   l.tool = (tool_ && tool_->link_up() && tool != 0) ? tool : interlock::kNever;
   l.tool_exchanges = tool_ ? tool_->good_exchanges() : 0;

@@ -146,6 +146,7 @@ private:
   TimeNs last_imu_ = interlock::kNever;
   TimeNs last_position_ = interlock::kNever;
   bool balancer_valid_ = false;
+  bool balancer_lost_ = false; ///< a node: heartbeat lost or not operational
   bool imu_streaming_ = false;
   std::uint64_t imu_samples_ = 0;
   std::uint64_t positions_ = 0;

@@ -256,7 +256,13 @@ void Interlock::check_link(FaultKind f, TimeNs last, TimeNs limit, TimeNs& late_
 
 void Interlock::refresh_link_faults() {
   check_link(FaultKind::ImuStale, links_.imu, imu_stale_ns_, imu_late_at_);
-  check_link(FaultKind::BalancerStale, links_.balancer, balancer_stale_ns_, balancer_late_at_);
+  if (links_.balancer_lost) {
+    // Newest-time merging would keep the last position's time: a lost node faults at once.
+    balancer_late_at_ = kNever;
+    raise(FaultKind::BalancerStale);
+  } else {
+    check_link(FaultKind::BalancerStale, links_.balancer, balancer_stale_ns_, balancer_late_at_);
+  }
   check_link(FaultKind::ToolLinkStale, links_.tool, tool_stale_ns_, tool_late_at_);
   if (has(FaultKind::ToolLinkError) &&
       links_.tool_exchanges >=

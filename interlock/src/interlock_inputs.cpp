@@ -198,6 +198,7 @@ void Interlock::merge_links(const LinkTimes& links) {
   links_.balancer = std::max(links_.balancer, links.balancer);
   links_.tool = std::max(links_.tool, links.tool);
   links_.tool_exchanges = std::max(links_.tool_exchanges, links.tool_exchanges);
+  links_.balancer_lost = links.balancer_lost; // a state, not a time: the caller's latest word
 }
 
 std::span<const Event> Interlock::update_links(TimeNs now, const LinkTimes& links) {

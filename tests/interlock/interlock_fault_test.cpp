@@ -368,3 +368,24 @@ TEST_F(InterlockTest, FaultsAreReportedOnceWhileTheyLast) {
 
 } // namespace
 } // namespace fastrack::interlock::testing
+
+namespace fastrack::interlock::testing {
+namespace {
+
+// Issue 12: the balancer's own word that a node is lost (heartbeat) disables at once, while
+// its positions are still fresh: newest-time merging of the link times must not hide it.
+TEST_F(InterlockTest, ALostBalancerNodeFaultsAtOnceWhilePositionsAreFresh) {
+  arm();
+  ASSERT_TRUE(il.command().enable);
+  now += kStep;
+  LinkTimes l = links();
+  l.balancer_lost = true;
+  keep(il.update_track(at(idx("B1")), now, l));
+  EXPECT_TRUE(has_fault(FaultKind::BalancerStale));
+  EXPECT_FALSE(il.command().enable);
+  track(at(idx("B1"))); // the node is back (links() says not lost): clears by itself
+  EXPECT_FALSE(has_fault(FaultKind::BalancerStale));
+}
+
+} // namespace
+} // namespace fastrack::interlock::testing

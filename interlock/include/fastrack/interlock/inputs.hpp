@@ -17,6 +17,10 @@ struct LinkTimes {
   TimeNs balancer = kNever;         ///< last balancer position
   TimeNs tool = kNever;             ///< last successful Modbus transaction with the tool controller
   std::uint64_t tool_exchanges = 0; ///< successful Modbus transactions so far (a counter)
+  /// The balancer's CANopen error control says a node is lost (no heartbeat for the consumer
+  /// time) or not operational: its positions must not be used, however fresh. Already
+  /// debounced by the consumer time, so it faults at once (not after balancer_stale_ms).
+  bool balancer_lost = false;
 };
 
 /// One poll of the tool controller's status (wire.md §3 STATUS_WORD, PSET_ACTIVE).
