@@ -256,7 +256,13 @@ void Interlock::check_link(FaultKind f, TimeNs last, TimeNs limit, TimeNs& late_
 
 void Interlock::refresh_link_faults() {
   check_link(FaultKind::ImuStale, links_.imu, imu_stale_ns_, imu_late_at_);
-  check_link(FaultKind::BalancerStale, links_.balancer, balancer_stale_ns_, balancer_late_at_);
+  if (links_.balancer_lost) {
+    // Newest-time merging would keep the last position's time: a lost node faults at once.
+    balancer_late_at_ = kNever;
+    raise(FaultKind::BalancerStale);
+  } else {
+    check_link(FaultKind::BalancerStale, links_.balancer, balancer_stale_ns_, balancer_late_at_);
+  }
   check_link(FaultKind::ToolLinkStale, links_.tool, tool_stale_ns_, tool_late_at_);
   if (has(FaultKind::ToolLinkError) &&
       links_.tool_exchanges >=
@@ -320,7 +326,9 @@ void Interlock::start_cycle(CycleSource source) {
   armed_position_ = -1;
   result_hold_ = false;
   nok_hold_ = false;
+  rework_pending_ = false;
   settled_bolt_ = kNoBolt;
+  blocked_bolt_ = kNoBolt;
   left_holder_ = source == CycleSource::Holder;
   anchor_pending_ = false;
   last_done_bolt_ = kNoBolt;
@@ -346,9 +354,11 @@ void Interlock::end_cycle(CycleSource source) {
   // then recorded (unattributed) without a RunningDisabled alarm.
   result_hold_ = false;
   nok_hold_ = false;
+  rework_pending_ = false;
   anchor_pending_ = false;
   pset_confirmed_ = false;
   settled_bolt_ = kNoBolt;
+  blocked_bolt_ = kNoBolt;
   // Keep enable as it is: evaluate() drops it and reports Disabled(NoCycle).
   const bool enabled = command_.enable;
   command_ = ToolCommand{};
@@ -364,6 +374,8 @@ void Interlock::advance() {
     }
   }
   nok_count_ = 0;
+  nok_hold_ = false;
+  rework_pending_ = false;
   if (position_ < 0) {
     end_cycle(CycleSource::Sequence);
     return;
@@ -376,7 +388,8 @@ void Interlock::request_pset() {
   const BoltTarget& target = targets_[static_cast<std::size_t>(bolt)];
   command_.bolt = bolt;
   command_.sequence_index = position_;
-  command_.pset = target.pset;
+  // The rework run keeps the bolt's torque target: the loosen program has its own.
+  command_.pset = rework_pending_ ? params_.config.rework_pset : target.pset;
   command_.torque_cnm = target.torque_cnm;
   pset_confirmed_ = false;
   emit(EventKind::PsetRequested);
@@ -406,7 +419,9 @@ std::span<const Event> Interlock::resume_cycle(TimeNs t, std::span<const int> ok
     armed_position_ = -1;
     result_hold_ = false;
     nok_hold_ = false;
+    rework_pending_ = false;
     settled_bolt_ = kNoBolt;
+    blocked_bolt_ = kNoBolt;
     left_holder_ = false;
     last_done_bolt_ = kNoBolt;
     for (std::size_t i = 0; i < done_.size(); ++i) {

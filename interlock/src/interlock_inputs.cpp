@@ -123,22 +123,34 @@ std::span<const Event> Interlock::update_track(const TrackState& track, TimeNs n
   return finish();
 }
 
-void Interlock::update_departure(bool fastening) {
-  if (settled_bolt_ == kNoBolt) {
-    return;
-  }
-  const bool outside = !tip_inside(targets_[static_cast<std::size_t>(settled_bolt_)], tip_,
-                                   params_.visit_exit_margin_m);
+bool Interlock::has_left(BoltIndex bolt, bool fastening, TimeNs dwell,
+                         TimeNs& outside_since) const {
+  const bool outside =
+      !tip_inside(targets_[static_cast<std::size_t>(bolt)], tip_, params_.visit_exit_margin_m);
   if (!outside || fastening) {
-    settled_outside_since_ = kNever; // still there, or the rundown's motion is not over
-    return;
+    outside_since = kNever; // still there, or the motion at the bolt is not over
+    return false;
   }
-  if (settled_outside_since_ == kNever) {
-    settled_outside_since_ = now_;
+  if (outside_since == kNever) {
+    outside_since = now_;
   }
-  if (now_ - settled_outside_since_ >= departure_ns_) {
-    settled_bolt_ = kNoBolt; // gone: a return to it is a new try
-    settled_outside_since_ = kNever;
+  if (now_ - outside_since < dwell) {
+    return false;
+  }
+  outside_since = kNever;
+  return true;
+}
+
+void Interlock::update_departure(bool fastening) {
+  // The bolt just fastened: a return to it after the tip has left is a new try.
+  if (settled_bolt_ != kNoBolt &&
+      has_left(settled_bolt_, fastening, departure_ns_, settled_outside_since_)) {
+    settled_bolt_ = kNoBolt;
+  }
+  // The bolt a visit was blocked at: likewise.
+  if (blocked_bolt_ != kNoBolt &&
+      has_left(blocked_bolt_, fastening, departure_ns_, blocked_outside_since_)) {
+    blocked_bolt_ = kNoBolt;
   }
 }
 
@@ -146,20 +158,9 @@ void Interlock::update_nok_hold(bool fastening) {
   if (!nok_hold_ || !cycle_active_) {
     return;
   }
-  // Left the bolt: outside its shape (+ the visit margin), with no fastening motion, for
-  // nok_departure_ms of valid samples. The return is the retry.
-  const bool outside = !tip_inside(targets_[static_cast<std::size_t>(due_bolt())], tip_,
-                                   params_.visit_exit_margin_m);
-  if (!outside || fastening) {
-    nok_outside_since_ = kNever;
-    return;
-  }
-  if (nok_outside_since_ == kNever) {
-    nok_outside_since_ = now_;
-  }
-  if (now_ - nok_outside_since_ >= nok_departure_ns_) {
+  // Left the bolt for nok_departure_ms of valid samples: the return is the retry.
+  if (has_left(due_bolt(), fastening, nok_departure_ns_, nok_outside_since_)) {
     nok_hold_ = false;
-    nok_outside_since_ = kNever;
   }
 }
 
@@ -180,10 +181,14 @@ void Interlock::update_visit() {
       best = d;
     }
   }
-  // A new visit at a bolt that is not the due one: block it, once per visit. The
+  // A new visit at a bolt that is not the due one: block it, once per visit (the tip
+  // back inside the bolt it was blocked at, before it has left it, is the same visit). The
   // bolt just fastened, before the tip has left it, is the visit that fastened it.
-  if (visit_ != kNoBolt && cycle_active_ && visit_ != due_bolt() && visit_ != settled_bolt_) {
+  if (visit_ != kNoBolt && cycle_active_ && visit_ != due_bolt() && visit_ != settled_bolt_ &&
+      visit_ != blocked_bolt_) {
     emit(EventKind::Blocked);
+    blocked_bolt_ = visit_;
+    blocked_outside_since_ = kNever;
   }
 }
 
@@ -193,6 +198,7 @@ void Interlock::merge_links(const LinkTimes& links) {
   links_.balancer = std::max(links_.balancer, links.balancer);
   links_.tool = std::max(links_.tool, links.tool);
   links_.tool_exchanges = std::max(links_.tool_exchanges, links.tool_exchanges);
+  links_.balancer_lost = links.balancer_lost; // a state, not a time: the caller's latest word
 }
 
 std::span<const Event> Interlock::update_links(TimeNs now, const LinkTimes& links) {
@@ -274,7 +280,10 @@ std::span<const Event> Interlock::update_tool_result(const ToolResult& result) {
   end_rundown();
   armed_position_ = -1;
 
-  Event& e = emit(EventKind::FasteningResult);
+  // The run after a NOK with the rework Pset selected loosened the joint: not an attempt.
+  const bool rework_run =
+      rework_pending_ && cycle_active_ && position >= 0 && position == position_;
+  Event& e = emit(rework_run ? EventKind::Reworked : EventKind::FasteningResult);
   ResultRecord& r = e.result;
   r.tool_ok = result.ok;
   r.pset = result.pset;
@@ -293,19 +302,34 @@ std::span<const Event> Interlock::update_tool_result(const ToolResult& result) {
     return finish(); // else: the rundown of a cycle that was stopped meanwhile
   }
   const BoltTarget& target = targets_[static_cast<std::size_t>(due_bolt())];
+  // Enable drops with every result (wire.md §3) and returns only with a
+  // tracker sample after it that shows no fastening motion.
+  result_hold_ = true;
+  e.bolt_at = due_bolt(); // the rundown started inside its tolerance
+  if (rework_run) {
+    const int rework = params_.config.rework_pset;
+    r.attributed = true;
+    r.requested_pset = rework;
+    r.torque_target_cnm = target.torque_cnm;
+    r.attempt = nok_count_; // the NOK it loosened
+    r.ok = result.ok && result.pset == rework;
+    if (result.pset != rework) {
+      raise(FaultKind::ConfigMismatch);
+    } else if (r.ok) {
+      rework_pending_ = false; // loosened: the bolt's own Pset for the retry
+      request_pset();
+    }
+    return finish();
+  }
   const bool pset_ok = result.pset == target.pset;
   r.attributed = true;
   r.requested_pset = target.pset;
   r.torque_target_cnm = target.torque_cnm;
   r.attempt = nok_count_ + 1;
   r.ok = result.ok && pset_ok;
-  e.bolt_at = due_bolt(); // the rundown started inside its tolerance
   if (!pset_ok) {
     raise(FaultKind::ConfigMismatch);
   }
-  // Enable drops with every result (wire.md §3) and returns only with a
-  // tracker sample after it that shows no fastening motion.
-  result_hold_ = true;
   if (r.ok) {
     done_[static_cast<std::size_t>(position_)] = 1;
     settled_bolt_ = due_bolt();
@@ -313,10 +337,16 @@ std::span<const Event> Interlock::update_tool_result(const ToolResult& result) {
     advance();
   } else {
     ++nok_count_;
-    // The operator takes the tool off the bolt before the retry: it stays disabled (and
-    // the visit there is the same visit) until the tip has left the bolt.
-    nok_hold_ = true;
-    nok_outside_since_ = kNever;
+    if (params_.config.rework_pset > 0) {
+      // The joint is loosened at the bolt first: the rework Pset, then enable there.
+      rework_pending_ = true;
+      request_pset();
+    } else {
+      // The operator takes the tool off the bolt before the retry: it stays disabled (and
+      // the visit there is the same visit) until the tip has left the bolt.
+      nok_hold_ = true;
+      nok_outside_since_ = kNever;
+    }
     if (nok_count_ > params_.config.nok_retries) {
       raise_alarm(AlarmKind::NokLimit);
     }
