@@ -73,6 +73,19 @@ std::optional<journal::OpenCycle> JournalWriter::open_cycle() {
   return got.get(); // rethrows the journal's error here
 }
 
+std::vector<journal::FasteningRecord> JournalWriter::fastenings(std::int64_t cycle) {
+  std::promise<std::vector<journal::FasteningRecord>> answer;
+  auto got = answer.get_future();
+  submit([&answer, cycle](journal::Journal& j) {
+    try {
+      answer.set_value(j.fastenings(cycle));
+    } catch (...) {
+      answer.set_exception(std::current_exception());
+    }
+  });
+  return got.get();
+}
+
 std::int64_t JournalWriter::start_cycle(const std::string& station,
                                         const std::vector<std::string>& sequence, TimeNs started,
                                         std::optional<std::string> part_id) {

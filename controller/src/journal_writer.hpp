@@ -33,6 +33,8 @@ public:
 
   /// Read at start-up, before any write is queued (runs on the writer, waits for it).
   std::optional<journal::OpenCycle> open_cycle();
+  /// Every fastening of `cycle`, OK or not (start-up too: a resumed cycle's NOK counts).
+  std::vector<journal::FasteningRecord> fastenings(std::int64_t cycle);
 
   /// The new cycle's id at once; the row is written (synchronous FULL) on the writer.
   /// `part_id`: the workpiece's id, if one was given.

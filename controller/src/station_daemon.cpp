@@ -183,7 +183,8 @@ void StationDaemon::start() {
       for (const auto& e : open->skipped) {
         log_line("still skipped: " + e.message); // the journal's words, with who
       }
-      handle(interlock_.resume_cycle(now, ok, skipped));
+      const int due_noks = restore_results(open->cycle.id, open->resume_position());
+      handle(interlock_.resume_cycle(now, ok, skipped, due_noks));
       // The interlock waits for the re-anchor (AnchorNeeded above says how); the log says
       // it in the operator's words too.
       log_line(station_.tool.holder
@@ -264,7 +265,7 @@ void StationDaemon::on_imu(const ImuSample& sample) {
   handle(interlock_.update_track(tracker_->state(), sample.arrival, links()));
   deciding_imu_arrival_.reset();
   if (teacher_) {
-    teach_sample();
+    teach_sample(sample);
   }
 }
 

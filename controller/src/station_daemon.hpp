@@ -95,7 +95,10 @@ private:
   // Teach-in from the page (a supervisor's commands teach-start, teach-bolt, teach-save,
   // teach-stop): no cycle runs meanwhile, the tool stays disabled.
   void teach_command(const std::string& verb, const std::string& argument);
-  void teach_sample();
+  void teach_sample(const ImuSample& sample);
+  // Resume: the open cycle's results (OK and NOK) from the journal onto the page's board;
+  // returns the NOK count at `due_position` for the interlock.
+  int restore_results(std::int64_t cycle, int due_position);
   std::string teach_next() const;
   void handle(std::span<const interlock::Event> events);
   void journal_event(const interlock::Event& event);

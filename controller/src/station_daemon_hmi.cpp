@@ -87,6 +87,8 @@ void StationDaemon::teach_command(const std::string& verb, const std::string& ar
     const auto& t = station_.tool.holder->tip;
     return Eigen::Vector3d(t[0], t[1], t[2]);
   };
+  teach::TeachParams params;
+  params.gravity = station_.gravity;
   if (verb == "teach-start") {
     if (interlock_.status().cycle_active) {
       handle(interlock_.update_command(interlock::OperatorCommand::CycleStop, host_clock::now()));
@@ -108,7 +110,7 @@ void StationDaemon::teach_command(const std::string& verb, const std::string& ar
     }
     taught_.clear();
     teach_reteach_.clear();
-    teacher_.emplace(teach::TeachParams{}, holder());
+    teacher_.emplace(params, holder());
     teach_message_ = "teach-in: put the tip on " + teach_next() + " and hold still";
   } else if (verb == "teach-bolt") {
     if (station_.bolt_index(argument) < 0 &&
@@ -117,7 +119,7 @@ void StationDaemon::teach_command(const std::string& verb, const std::string& ar
       return;
     }
     if (!teacher_) {
-      teacher_.emplace(teach::TeachParams{}, holder());
+      teacher_.emplace(params, holder());
     }
     teacher_->rearm();
     teach_reteach_ = argument;
@@ -154,8 +156,12 @@ void StationDaemon::teach_command(const std::string& verb, const std::string& ar
   }
 }
 
-void StationDaemon::teach_sample() {
-  const auto taught = teacher_->update(tracker_->state());
+void StationDaemon::teach_sample(const ImuSample& sample) {
+  // The specific force in the tool frame: each hold's tilt from the accelerometer
+  // (with its offset from a rest in the holder; teach/bolt_teacher.hpp).
+  const auto& m = station_.imu.mounting;
+  const Eigen::Quaterniond imu_to_tool(m[0], m[1], m[2], m[3]);
+  const auto taught = teacher_->update(tracker_->state(), imu_to_tool.normalized() * sample.accel);
   if (!taught) {
     return;
   }
@@ -177,6 +183,24 @@ void StationDaemon::teach_sample() {
   if (const std::string next = teach_next(); !next.empty()) {
     teach_message_ += "; next: " + next;
   }
+}
+
+int StationDaemon::restore_results(std::int64_t cycle, int due_position) {
+  int due_noks = 0;
+  for (const journal::FasteningRecord& f : journal_.fastenings(cycle)) {
+    hmi::ResultView r;
+    r.valid = true;
+    r.bolt = f.bolt;
+    r.ok = f.ok;
+    r.torque_nm = static_cast<double>(f.final_torque_cnm) / 100.0;
+    r.target_nm = static_cast<double>(f.torque_target_cnm) / 100.0;
+    r.angle_deg = static_cast<double>(f.final_angle_ddeg) / 10.0;
+    r.pset = f.pset;
+    r.attempt = f.attempt;
+    board_.restore(f.sequence_index, station_.bolt_index(f.bolt), r);
+    due_noks += !f.ok && f.sequence_index == due_position ? 1 : 0;
+  }
+  return due_noks;
 }
 
 hmi::Snapshot StationDaemon::hmi_snapshot() {

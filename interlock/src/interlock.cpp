@@ -388,7 +388,8 @@ void Interlock::end_rundown() {
 }
 
 std::span<const Event> Interlock::resume_cycle(TimeNs t, std::span<const int> ok_positions,
-                                               std::span<const int> skipped_positions) {
+                                               std::span<const int> skipped_positions,
+                                               int due_nok_count) {
   begin(t);
   end_cycle(CycleSource::Resume);
   if (!sequence_.empty()) {
@@ -426,6 +427,10 @@ std::span<const Event> Interlock::resume_cycle(TimeNs t, std::span<const int> ok
       anchor_pending_ = true;
       Event& ask = emit(EventKind::AnchorNeeded);
       ask.bolt_at = last_done_bolt_;
+      nok_count_ = std::max(0, due_nok_count);
+      if (nok_count_ > params_.config.nok_retries) {
+        raise_alarm(AlarmKind::NokLimit);
+      }
     }
   }
   return finish();

@@ -2,7 +2,7 @@
 # sockets, and the page itself in headless Chromium against a replayed station.
 if(TARGET fastrack_hmi)
   find_package(nlohmann_json 3 REQUIRED)
-  fastrack_test(hmi_test UNITY SOURCES access_test.cpp hmi_server_test.cpp
+  fastrack_test(hmi_test UNITY SOURCES access_test.cpp cycle_board_test.cpp hmi_server_test.cpp
     LIBS fastrack_hmi fastrack_test_support nlohmann_json::nlohmann_json)
 endif()
 

@@ -310,6 +310,32 @@ TEST_F(InterlockTest, ResumesAtTheFirstBoltNotOk) {
   EXPECT_NE(find(EventKind::CycleCompleted), nullptr);
 }
 
+// The journal's NOKs at the due bolt survive a restart: with nok_retries 2 and two NOKs
+// recorded, one retry is left; three recorded raise the NOK limit again at once.
+TEST_F(InterlockTest, ResumeKeepsTheNokCountOfTheDueBolt) {
+  track(away());
+  const int ok[] = {0, 1};
+  now += kStep;
+  keep(il.resume_cycle(now, ok, {}, 2));
+  EXPECT_EQ(il.status().nok_count, 2);
+  EXPECT_EQ(il.status().retries_left, 0);
+  EXPECT_EQ(find(EventKind::Alarm), nullptr);
+  now += kStep;
+  keep(il.anchor_at_bolt(now, idx("B2")));
+  readback();
+  track(at(idx("B3")));
+  ASSERT_TRUE(il.command().enable) << to_string(il.status().reason);
+  rundown(false); // the third NOK: over the limit
+  ASSERT_NE(find(EventKind::Alarm), nullptr);
+  EXPECT_EQ(il.status().alarm, AlarmKind::NokLimit);
+
+  now += kStep;
+  keep(il.resume_cycle(now, ok, {}, 3));
+  ASSERT_NE(find(EventKind::Alarm), nullptr);
+  EXPECT_EQ(find(EventKind::Alarm)->alarm, AlarmKind::NokLimit);
+  EXPECT_EQ(il.status().nok_count, 3);
+}
+
 TEST_F(InterlockTest, ResumedCycleReanchorsInTheHolderWithoutEndingIt) {
   track(away());
   const int ok[] = {0};

@@ -4,6 +4,7 @@
 #include <fastrack/teach/bolt_teacher.hpp>
 #include <fastrack/teach/taught_station.hpp>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -12,6 +13,7 @@ namespace fastrack::teach {
 namespace {
 
 constexpr TimeNs kStep = 10'000'000; // 100 Hz
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 struct Track {
   TimeNs t = 0;
@@ -94,6 +96,76 @@ TEST(BoltTeacher, IgnoresTheHolderFasteningAndAnInvalidTracker) {
     EXPECT_FALSE(teacher.update(track.at(bolt + Eigen::Vector3d(0.0001 * i, 0, 0))));
   }
   EXPECT_THROW(BoltTeacher(TeachParams{0.3}), std::invalid_argument);
+}
+
+// A tracker whose tilt is 0.6° off (what an uncalibrated accelerometer's bias and
+// misalignment give it): with the holder's rest measuring the accelerometer's offset,
+// the hold's tilt comes from the mean specific force, and the tip and axis are right.
+TEST(BoltTeacher, TakesTheHoldsTiltFromTheAccelerometerWithTheHoldersOffset) {
+  const double g = 9.8036;
+  const Eigen::Vector3d holder_tip(0.25, -0.30, 0.10);
+  const Eigen::Quaterniond holder(Eigen::AngleAxisd(30.0 * kDegToRad, Eigen::Vector3d::UnitY()));
+  const Eigen::Vector3d offset(0.04, -0.06, 0.03); // m/s², in the tool frame
+  const Eigen::Vector3d lever(0.160, 0.0, -0.040); // tracked point -> tip, tool frame
+  TeachParams params;
+  params.gravity = g;
+  BoltTeacher teacher(params, holder_tip);
+  Track track;
+  const auto force = [&](const Eigen::Quaterniond& truth) {
+    return Eigen::Vector3d(truth.conjugate() * Eigen::Vector3d(0, 0, g) + offset);
+  };
+  EXPECT_FALSE(teacher.accel_offset());
+  for (int i = 0; i < 150; ++i) { // 1.5 s seated; the tracker knows the holder's pose
+    TrackState s = track.at(holder_tip);
+    s.valid = false; // not yet: the tracker starts in the holder
+    s.in_holder = true;
+    s.stationary = true;
+    s.orientation = holder;
+    EXPECT_FALSE(teacher.update(s, force(holder)));
+  }
+  ASSERT_TRUE(teacher.accel_offset());
+  EXPECT_LT((*teacher.accel_offset() - offset).norm(), 1e-9);
+
+  const Eigen::Vector3d bolt(-0.40, -0.34, 0.0);
+  const Eigen::Quaterniond truth(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond tracked = Eigen::Quaterniond(Eigen::AngleAxisd(
+                                         0.6 * kDegToRad, Eigen::Vector3d(1, 1, 0).normalized())) *
+                                     truth;
+  const Eigen::Vector3d point = bolt - truth * lever; // the tracked point, right
+  std::optional<TaughtBolt> got;
+  for (int i = 0; i < 200 && !got; ++i) {
+    TrackState s;
+    s.t = (track.t += kStep);
+    s.valid = true;
+    s.stationary = true;
+    s.orientation = tracked;
+    s.position = point;
+    s.tip = point + tracked * lever; // 0.9 mm off
+    s.tool_axis = tracked * Eigen::Vector3d::UnitZ();
+    got = teacher.update(s, force(truth));
+  }
+  ASSERT_TRUE(got);
+  EXPECT_TRUE(got->tilt_from_accelerometer);
+  EXPECT_NEAR(got->tilt_correction_deg, 0.6, 1e-6);
+  EXPECT_LT((got->position - bolt).norm(), 1e-6);
+  EXPECT_LT((got->axis - Eigen::Vector3d::UnitZ()).norm(), 1e-9);
+
+  // Without the specific force the tracker's orientation stands, as before.
+  BoltTeacher plain(params, holder_tip);
+  std::optional<TaughtBolt> old;
+  for (int i = 0; i < 200 && !old; ++i) {
+    TrackState s;
+    s.t = (track.t += kStep);
+    s.valid = true;
+    s.orientation = tracked;
+    s.position = point;
+    s.tip = point + tracked * lever;
+    s.tool_axis = tracked * Eigen::Vector3d::UnitZ();
+    old = plain.update(s);
+  }
+  ASSERT_TRUE(old);
+  EXPECT_FALSE(old->tilt_from_accelerometer);
+  EXPECT_GT((old->position - bolt).norm(), 0.8e-3);
 }
 
 TEST(TaughtStation, BoltsAndSequenceInTeachOrderKeepingTorqueAndPset) {

@@ -1,9 +1,9 @@
 // Teach-in acceptance (issue 14): a simulated session in which the person visits every
 // bolt of the twelve-bolt station (tools/scenarios/twelve_bolt_teach.toml) goes through
-// `fastrack teach --session`; the station file it writes has every bolt within 4 mm of
-// the station's own position (the issue's 3 mm is not met yet: see below) and 2° of its
-// axis, [[bolt]] and [sequence] in teach order,
-// and loads. Re-teaching one bolt changes only that bolt.
+// `fastrack teach --session`; the station file it writes has every bolt within 3 mm of
+// the station's own position (seeds 1-4; seed 5 is not within 3 mm: see below) and 2° of
+// its axis, [[bolt]] and [sequence] in teach order, and loads. Re-teaching one bolt
+// changes only that bolt.
 #include <fastrack/config/station.hpp>
 #include <fastrack/testsupport/child_process.hpp>
 #include <fastrack/testsupport/temp_dir.hpp>
@@ -46,35 +46,48 @@ Eigen::Vector3d vec(const config::Vec3& v) {
   return {v[0], v[1], v[2]};
 }
 
-TEST(TeachSession, TwelveBoltsWithinFourMillimetresAndTwoDegrees) {
-  testsupport::TempDir dir("fastrack-teach");
+struct Taught {
+  std::filesystem::path session;
+  std::filesystem::path file;
+  double worst_mm = 0.0;
+  double worst_deg = 0.0;
+};
+
+// Simulates the teach session on `seed`, teaches it and checks every bolt against the
+// station's own: within `bound_mm` and 2°, [[bolt]] and [sequence] in teach order,
+// torque and Pset kept.
+Taught teach_seed(const testsupport::TempDir& dir, int seed, double bound_mm) {
   const std::string fastrack = testsupport::fastrack_binary().string();
   const std::string source = FASTRACK_SOURCE_DIR;
-  ASSERT_EQ(
+  const std::string tag = "seed" + std::to_string(seed);
+  Taught out;
+  out.session = dir.path() / (tag + "-session");
+  out.file = dir.path() / (tag + "-taught.toml");
+  EXPECT_EQ(
       run({fastrack, "simulate", "--scenario", source + "/tools/scenarios/twelve_bolt_teach.toml",
-           "--seed", "1", "--out", (dir.path() / "session").string()},
-          dir.path(), "simulate"),
+           "--seed", std::to_string(seed), "--out", out.session.string()},
+          dir.path(), tag + "-simulate"),
       0);
   const std::string station = source + "/config/stations/twelve_bolt.toml";
   std::string order;
   for (const auto& id : kTeachOrder) {
     order += (order.empty() ? "" : ",") + id;
   }
-  const auto taught_file = dir.path() / "taught.toml";
   std::string report;
-  ASSERT_EQ(
-      run({fastrack, "teach", "--station", station, "--session", (dir.path() / "session").string(),
-           "--bolts", order, "--out", taught_file.string()},
-          dir.path(), "teach", &report),
-      0);
+  EXPECT_EQ(run({fastrack, "teach", "--station", station, "--session", out.session.string(),
+                 "--bolts", order, "--out", out.file.string()},
+                dir.path(), tag + "-teach", &report),
+            0);
   std::cout << report;
+  if (!std::filesystem::exists(out.file)) {
+    ADD_FAILURE() << "seed " << seed << ": no station file";
+    return out;
+  }
   const config::Station reference = config::load_station(station);
-  const config::Station taught = config::load_station(taught_file);
+  const config::Station taught = config::load_station(out.file);
   EXPECT_EQ(taught.sequence, kTeachOrder);
-  ASSERT_EQ(taught.bolts.size(), kTeachOrder.size());
-  double worst_mm = 0.0;
-  double worst_deg = 0.0;
-  for (std::size_t i = 0; i < kTeachOrder.size(); ++i) {
+  EXPECT_EQ(taught.bolts.size(), kTeachOrder.size());
+  for (std::size_t i = 0; i < std::min(kTeachOrder.size(), taught.bolts.size()); ++i) {
     const config::Bolt& t = taught.bolts[i];
     EXPECT_EQ(t.id, kTeachOrder[i]);
     const config::Bolt& r = reference.bolts[static_cast<std::size_t>(reference.bolt_index(t.id))];
@@ -82,34 +95,57 @@ TEST(TeachSession, TwelveBoltsWithinFourMillimetresAndTwoDegrees) {
     const double deg =
         std::acos(std::clamp(vec(t.axis).normalized().dot(vec(r.axis).normalized()), -1.0, 1.0)) *
         180.0 / std::numbers::pi;
-    // Issue 14 asks for 3 mm; measured on seed 1: 1.7..3.2 mm (seeds 2..5: up to 1.2,
-    // 2.9, 2.7, 4.2 mm). The error is the tracker's orientation at the holds (the same
-    // within each hold, 0.5..1.3° of heading and up to 0.9° of tilt at the 165 mm tip
-    // offset): a step in the heading on the first transit and, on seed 5, a heading drift
-    // of the gyro bias' walk after the initial rest. Asserted here is what holds on this
-    // seed, 4 mm; the 3 mm bound is NOT met yet.
-    EXPECT_LT(mm, 4.0) << t.id;
-    EXPECT_LT(deg, 2.0) << t.id;
+    EXPECT_LT(mm, bound_mm) << "seed " << seed << " " << t.id;
+    EXPECT_LT(deg, 2.0) << "seed " << seed << " " << t.id;
     EXPECT_EQ(t.torque_nm, r.torque_nm) << t.id; // kept from the station's bolt
     EXPECT_EQ(t.pset, r.pset) << t.id;
-    worst_mm = std::max(worst_mm, mm);
-    worst_deg = std::max(worst_deg, deg);
+    out.worst_mm = std::max(out.worst_mm, mm);
+    out.worst_deg = std::max(out.worst_deg, deg);
   }
-  std::printf("teach-in, 12 bolts: worst position %.2f mm, worst axis %.2f°\n", worst_mm,
-              worst_deg);
+  std::printf("teach-in, 12 bolts, seed %d: worst position %.2f mm, worst axis %.2f°\n", seed,
+              out.worst_mm, out.worst_deg);
+  return out;
+}
 
-  // Re-teach B1 (the first bolt visited) in the taught file: only B1 moves.
+// Issue 14: taught positions within 3 mm of the station's own, axes within 2°. Seeds 1-4:
+// worst 2.5, 1.3, 1.8, 2.2 mm and at most 0.25° (tilt from the accelerometer at each hold,
+// with the offset measured in the holder; bolt_teacher.hpp).
+TEST(TeachSession, TwelveBoltsWithinThreeMillimetresAndTwoDegrees) {
+  testsupport::TempDir dir("fastrack-teach");
+  for (const int seed : {1, 2, 3, 4}) {
+    teach_seed(dir, seed, 3.0);
+  }
+}
+
+// Seed 5 does NOT meet the 3 mm: its worst bolt is 4.0 mm off (B7). The tracker's heading
+// drifts there by up to 1.3° over the session (the same drift as integrating the gyro
+// alone from the holder with its bias re-measured at every hold: the gyro's scale error
+// over the turns, not its bias). Asserted is what holds, 4.5 mm; 1 of 20 seeds (1-20,
+// tools/acceptance/teach-seeds) is above 3 mm.
+TEST(TeachSession, SeedFiveWithinFourAndAHalfMillimetresNotThree) {
+  testsupport::TempDir dir("fastrack-teach5");
+  teach_seed(dir, 5, 4.5);
+}
+
+// Re-teach B1 (the first bolt visited) in the taught file: only B1 moves.
+TEST(TeachSession, ReteachingOneBoltMovesOnlyThatBolt) {
+  testsupport::TempDir dir("fastrack-reteach");
+  const Taught first = teach_seed(dir, 1, 3.0);
+  const std::string fastrack = testsupport::fastrack_binary().string();
   const auto reteach_file = dir.path() / "reteach.toml";
-  ASSERT_EQ(run({fastrack, "teach", "--station", taught_file.string(), "--session",
-                 (dir.path() / "session").string(), "--bolt", "B1", "--out", reteach_file.string()},
+  ASSERT_EQ(run({fastrack, "teach", "--station", first.file.string(), "--session",
+                 first.session.string(), "--bolt", "B1", "--out", reteach_file.string()},
                 dir.path(), "reteach"),
             0);
+  const config::Station taught = config::load_station(first.file);
   const config::Station again = config::load_station(reteach_file);
+  const config::Station reference =
+      config::load_station(std::string(FASTRACK_SOURCE_DIR) + "/config/stations/twelve_bolt.toml");
   EXPECT_EQ(again.sequence, taught.sequence);
   for (std::size_t i = 1; i < again.bolts.size(); ++i) {
     EXPECT_EQ(again.bolts[i], taught.bolts[i]);
   }
-  EXPECT_LT((vec(again.bolts[0].position) - vec(reference.bolts[0].position)).norm(), 0.004);
+  EXPECT_LT((vec(again.bolts[0].position) - vec(reference.bolts[0].position)).norm(), 0.003);
 }
 
 TEST(TeachSession, PivotRefusesASessionWithoutAPivotMotion) {

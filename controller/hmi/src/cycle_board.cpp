@@ -61,25 +61,16 @@ void CycleBoard::observe(const interlock::Event& e) {
     break;
   case K::FasteningResult:
     if (e.result.attributed) {
-      const int p = e.sequence_index;
-      if (p >= 0 && static_cast<std::size_t>(p) < nok_.size()) {
-        ++attempts_[static_cast<std::size_t>(p)];
-        if (!e.result.ok) {
-          ++nok_[static_cast<std::size_t>(p)];
-        }
-      }
-      if (e.result.ok && e.bolt_due >= 0 &&
-          static_cast<std::size_t>(e.bolt_due) < ok_bolt_.size()) {
-        ok_bolt_[static_cast<std::size_t>(e.bolt_due)] = 1;
-      }
-      last_result_.valid = true;
-      last_result_.bolt = interlock::bolt_id(station_, e.bolt_due);
-      last_result_.ok = e.result.ok;
-      last_result_.torque_nm = static_cast<double>(e.result.final_torque_cnm) / 100.0;
-      last_result_.target_nm = static_cast<double>(e.result.torque_target_cnm) / 100.0;
-      last_result_.angle_deg = static_cast<double>(e.result.final_angle_ddeg) / 10.0;
-      last_result_.pset = e.result.pset;
-      last_result_.attempt = e.result.attempt;
+      ResultView r;
+      r.valid = true;
+      r.bolt = interlock::bolt_id(station_, e.bolt_due);
+      r.ok = e.result.ok;
+      r.torque_nm = static_cast<double>(e.result.final_torque_cnm) / 100.0;
+      r.target_nm = static_cast<double>(e.result.torque_target_cnm) / 100.0;
+      r.angle_deg = static_cast<double>(e.result.final_angle_ddeg) / 10.0;
+      r.pset = e.result.pset;
+      r.attempt = e.result.attempt;
+      restore(e.sequence_index, e.bolt_due, r);
     }
     break;
   case K::Blocked:
@@ -101,6 +92,19 @@ void CycleBoard::observe(const interlock::Event& e) {
   default:
     break;
   }
+}
+
+void CycleBoard::restore(int p, int bolt, const ResultView& result) {
+  if (p >= 0 && static_cast<std::size_t>(p) < nok_.size()) {
+    ++attempts_[static_cast<std::size_t>(p)];
+    if (!result.ok) {
+      ++nok_[static_cast<std::size_t>(p)];
+    }
+  }
+  if (result.ok && bolt >= 0 && static_cast<std::size_t>(bolt) < ok_bolt_.size()) {
+    ok_bolt_[static_cast<std::size_t>(bolt)] = 1;
+  }
+  last_result_ = result;
 }
 
 void CycleBoard::fill(Snapshot& s, std::span<const std::uint8_t> done, int due_position,

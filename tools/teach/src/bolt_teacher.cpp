@@ -1,5 +1,7 @@
 #include <fastrack/teach/bolt_teacher.hpp>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -24,7 +26,17 @@ double BoltTeacher::still_s() const {
   return open_ ? static_cast<double>(last_t_ - start_) / 1e9 : 0.0;
 }
 
-void BoltTeacher::restart(const TrackState& s) {
+namespace {
+
+// q and -q are one rotation: sum each window's quaternions on the first one's side.
+Eigen::Vector4d signed_coeffs(const Eigen::Quaterniond& q, const Eigen::Vector4d& reference) {
+  const Eigen::Vector4d c = q.coeffs();
+  return reference.dot(c) < 0.0 ? Eigen::Vector4d(-c) : c;
+}
+
+} // namespace
+
+void BoltTeacher::restart(const TrackState& s, const Eigen::Vector3d* force) {
   open_ = true;
   start_ = s.t;
   last_t_ = s.t;
@@ -32,9 +44,76 @@ void BoltTeacher::restart(const TrackState& s) {
   sum_ = s.tip;
   sum_sq_ = s.tip.squaredNorm();
   axis_sum_ = s.tool_axis;
+  position_sum_ = s.position;
+  orientation_sum_ = s.orientation.coeffs();
+  force_sum_ = force != nullptr ? *force : Eigen::Vector3d::Zero();
+  force_n_ = force != nullptr ? 1 : 0;
+}
+
+std::optional<Eigen::Vector3d> BoltTeacher::accel_offset() const {
+  if (offset_n_ == 0 ||
+      static_cast<double>(seated_last_ - seated_since_) / 1e9 < params_.holder_rest_s) {
+    return std::nullopt;
+  }
+  return Eigen::Vector3d(offset_sum_ / offset_n_);
+}
+
+void BoltTeacher::holder_rest(const TrackState& s, const Eigen::Vector3d* force) {
+  // Seated, the tracker holds the holder's pose (valid or not yet: it starts there).
+  const bool resting = force != nullptr && s.in_holder && s.stationary;
+  if (!resting) {
+    seated_ = false;
+    return;
+  }
+  if (!seated_) {
+    // A new rest: it replaces the last one only once it has lasted holder_rest_s.
+    const bool last_was_enough = accel_offset().has_value();
+    if (!last_was_enough || s.t - seated_last_ > from_seconds(params_.holder_rest_s)) {
+      seated_since_ = s.t;
+      offset_sum_.setZero();
+      offset_n_ = 0;
+    }
+    seated_ = true;
+  }
+  // At rest the accelerometer measures Rᵀ (0, 0, g) plus its offset.
+  const Eigen::Vector3d gravity_tool =
+      s.orientation.conjugate() * Eigen::Vector3d(0, 0, params_.gravity);
+  offset_sum_ += *force - gravity_tool;
+  ++offset_n_;
+  seated_last_ = s.t;
+}
+
+void BoltTeacher::level(TaughtBolt& b) const {
+  const std::optional<Eigen::Vector3d> offset = accel_offset();
+  if (!offset || force_n_ != n_) {
+    return;
+  }
+  const Eigen::Vector3d up_tool = force_sum_ / force_n_ - *offset;
+  if (up_tool.norm() < 0.5 * params_.gravity) {
+    return; // not gravity: no tilt to take from it
+  }
+  const Eigen::Quaterniond mean(Eigen::Vector4d(orientation_sum_.normalized()));
+  // The smallest rotation (world frame, about a horizontal axis) that turns the
+  // tracker's idea of the measured up onto the true up.
+  const Eigen::Quaterniond level =
+      Eigen::Quaterniond::FromTwoVectors(mean * up_tool.normalized(), Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d point = position_sum_ / n_;
+  b.position = point + level * (b.position - point);
+  b.axis = (level * b.axis).normalized();
+  b.tilt_from_accelerometer = true;
+  b.tilt_correction_deg = Eigen::AngleAxisd(level).angle() * 180.0 / std::numbers::pi;
 }
 
 std::optional<TaughtBolt> BoltTeacher::update(const TrackState& s) {
+  return step(s, nullptr);
+}
+
+std::optional<TaughtBolt> BoltTeacher::update(const TrackState& s, const Eigen::Vector3d& force) {
+  return step(s, &force);
+}
+
+std::optional<TaughtBolt> BoltTeacher::step(const TrackState& s, const Eigen::Vector3d* force) {
+  holder_rest(s, force);
   if (!s.valid || s.fastening) {
     open_ = false;
     return std::nullopt;
@@ -51,18 +130,24 @@ std::optional<TaughtBolt> BoltTeacher::update(const TrackState& s) {
     return std::nullopt;
   }
   if (!open_) {
-    restart(s);
+    restart(s, force);
     return std::nullopt;
   }
   const Eigen::Vector3d mean = sum_ / n_;
   if ((s.tip - mean).norm() > params_.still_radius_m) {
-    restart(s); // moved: a new window starts here
+    restart(s, force); // moved: a new window starts here
     return std::nullopt;
   }
   ++n_;
   sum_ += s.tip;
   sum_sq_ += s.tip.squaredNorm();
   axis_sum_ += s.tool_axis;
+  position_sum_ += s.position;
+  orientation_sum_ += signed_coeffs(s.orientation, orientation_sum_);
+  if (force != nullptr) {
+    force_sum_ += *force;
+    ++force_n_;
+  }
   last_t_ = s.t;
   if (still_s() < params_.window_s) {
     return std::nullopt;
@@ -79,6 +164,7 @@ std::optional<TaughtBolt> BoltTeacher::update(const TrackState& s) {
   b.window_s = still_s();
   b.samples = n_;
   b.t = s.t;
+  level(b);
   armed_ = false;
   open_ = false;
   last_recorded_ = b.position;

@@ -19,11 +19,17 @@ std::optional<Eigen::Vector3d> holder_tip(const config::Station& station) {
   return Eigen::Vector3d(t[0], t[1], t[2]);
 }
 
+TeachParams with_gravity(TeachParams p, const config::Station& station) {
+  p.gravity = station.gravity;
+  return p;
+}
+
 } // namespace
 
 TeachRun::TeachRun(const config::Station& station, TeachRunParams params)
     : params_(std::move(params))
-    , teacher_(params_.teach, holder_tip(station)) {
+    , teacher_(with_gravity(params_.teach, station), holder_tip(station))
+    , imu_to_tool_(config::to_station_model(station).imu_to_tool) {
   if (!params_.pivot && params_.ids.empty()) {
     throw std::invalid_argument("teach: no bolt ids to teach");
   }
@@ -54,7 +60,7 @@ std::optional<NamedBolt> TeachRun::imu(const ImuSample& sample) {
   if (done()) {
     return std::nullopt;
   }
-  if (auto taught = teacher_.update(s)) {
+  if (auto taught = teacher_.update(s, imu_to_tool_ * sample.accel)) {
     taught_.push_back(NamedBolt{next_id(), *taught});
     return taught_.back();
   }
@@ -85,6 +91,13 @@ std::string describe(const NamedBolt& bolt, const config::Station* reference) {
                 t.spread_m * 1e3, t.axis.x(), t.axis.y(), t.axis.z(), t.axis_spread_deg, t.samples,
                 t.window_s);
   std::string out = text;
+  if (t.tilt_from_accelerometer) {
+    std::snprintf(text, sizeof text, "; tilt from the accelerometer (%.2f° from the tracker's)",
+                  t.tilt_correction_deg);
+    out += text;
+  } else {
+    out += "; tilt the tracker's (no rest in the holder yet)";
+  }
   const int i = reference != nullptr ? reference->bolt_index(bolt.id) : -1;
   if (i >= 0) {
     const config::Bolt& b = reference->bolts[static_cast<std::size_t>(i)];

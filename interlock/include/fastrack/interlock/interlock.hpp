@@ -143,8 +143,12 @@ public:
   /// Starts a cycle with the sequence positions in `ok_positions` already OK and those in
   /// `skipped_positions` skipped (journal recovery); the due bolt is the first position
   /// neither. Ends an active cycle first. Positions outside the sequence are ignored.
+  /// `due_nok_count`: the NOK results already recorded at that due position (a restart
+  /// does not give the operator fresh retries; above nok_retries the NOK limit is raised
+  /// again).
   std::span<const Event> resume_cycle(TimeNs t, std::span<const int> ok_positions,
-                                      std::span<const int> skipped_positions = {});
+                                      std::span<const int> skipped_positions = {},
+                                      int due_nok_count = 0);
 
   const ToolCommand& command() const { return command_; }
   InterlockStatus status() const;

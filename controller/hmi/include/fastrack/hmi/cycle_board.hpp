@@ -20,6 +20,11 @@ public:
 
   void observe(const interlock::Event& e);
 
+  /// A result recorded before a restart (the journal's, when stationd resumes a cycle):
+  /// counted as an observed one, so the page keeps its NOK counts, attempts and last
+  /// result. `bolt`: the station's index of the bolt due then.
+  void restore(int position, int bolt, const ResultView& result);
+
   /// Fills s.bolts, s.last_result, s.blocked, s.alarm_text (at `now`, host clock, ns) from
   /// what was observed and the interlock's own per-position `done` flags
   /// (Interlock::done(): 1 OK, 2 skipped), and the due position.

@@ -47,6 +47,7 @@ private:
   TeachRunParams params_;
   std::unique_ptr<fusion::Tracker> tracker_;
   BoltTeacher teacher_;
+  Eigen::Quaterniond imu_to_tool_;
   std::vector<NamedBolt> taught_;
   std::vector<Eigen::Vector3d> pivot_points_;
   std::vector<Eigen::Quaterniond> pivot_orientations_;
