@@ -4,6 +4,13 @@ if(TARGET fastrack_hmi)
   find_package(nlohmann_json 3 REQUIRED)
   fastrack_test(hmi_test UNITY SOURCES access_test.cpp cycle_board_test.cpp hmi_server_test.cpp
     LIBS fastrack_hmi fastrack_test_support nlohmann_json::nlohmann_json)
+  # stationd resumed from a journal with NOKs: the page's counts and the interlock's.
+  if(TARGET stationd AND TARGET fastrack)
+    fastrack_test(hmi_resume_test SOURCES hmi_resume_test.cpp
+      LIBS fastrack_hmi fastrack_journal fastrack_config fastrack_test_support
+           nlohmann_json::nlohmann_json)
+    add_dependencies(hmi_resume_test stationd fastrack)
+  endif()
 endif()
 
 # One real-browser test (~60-80 s): Debian's /usr/bin/chromium over DevTools with
