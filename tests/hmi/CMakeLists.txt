@@ -4,12 +4,12 @@ if(TARGET fastrack_hmi)
   find_package(nlohmann_json 3 REQUIRED)
   fastrack_test(hmi_test UNITY SOURCES access_test.cpp cycle_board_test.cpp hmi_server_test.cpp
     LIBS fastrack_hmi fastrack_test_support nlohmann_json::nlohmann_json)
-  # stationd resumed from a journal with NOKs: the page's counts and the interlock's.
+  # stationd with its page: a resume with NOKs in the journal; a part id to MID 0050.
   if(TARGET stationd AND TARGET fastrack)
-    fastrack_test(hmi_resume_test SOURCES hmi_resume_test.cpp
+    fastrack_test(hmi_stationd_test SOURCES hmi_stationd_test.cpp
       LIBS fastrack_hmi fastrack_journal fastrack_config fastrack_test_support
            nlohmann_json::nlohmann_json)
-    add_dependencies(hmi_resume_test stationd fastrack)
+    add_dependencies(hmi_stationd_test stationd fastrack)
   endif()
 endif()
 
