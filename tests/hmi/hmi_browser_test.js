@@ -380,6 +380,17 @@ async function main() {
       document.querySelectorAll("#teach-list li").length > 0), 15000);
     assert.equal(await page.$eval("#teach-list li", (li) => li.dataset.bolt), "B1");
     assert.match(await page.$eval("#teach-list li", (li) => li.textContent), /^B1: .* mm ±\d/);
+    // Re-teach B1 from the page: the next still window replaces it (still one B1).
+    const teachStatus = () => page.$eval("#teach-status", (e) => e.textContent);
+    await page.type("#teach-bolt-id", "B1");
+    await page.click("#teach-bolt");
+    await until("the re-teach asked for", async () =>
+      /put the tip on B1 .*re-teach: put the tip on B1/.test(await teachStatus()), 5000);
+    await until("B1 taught again", async () => {
+      const t = await teachStatus();
+      return !/re-teach:/.test(t) && /· B1: \(.* mm, spread .*tilt/.test(t);
+    }, 15000);
+    assert.deepEqual(await page.$$eval("#teach-list li", (lis) => lis.map((li) => li.dataset.bolt)), ["B1"]);
     await page.click("#teach-save");
     await until("the saved file", async () =>
       /saved 1 bolt\(s\) to .*station-hmi\.taught\.toml/.test(
