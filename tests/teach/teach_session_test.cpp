@@ -148,6 +148,61 @@ TEST(TeachSession, ReteachingOneBoltMovesOnlyThatBolt) {
   EXPECT_LT((vec(again.bolts[0].position) - vec(reference.bolts[0].position)).norm(), 0.003);
 }
 
+// The live path, `fastrack teach --imu PTY --can EP`, against the virtual devices of
+// `fastrack replay` (a 3DM-GX2 on a pty, the balancer on a unix: CAN endpoint) at real
+// time: a short session from the holder to B1, B10 and B11 (tests/teach/teach_three.toml,
+// ~23 s). The driver's start-up costs the first second of the holder rest; what is left
+// still gives the accelerometer's offset. Measured: 2.3, 2.4, 1.9 mm.
+TEST(TeachSession, LiveFromTheVirtualDevicesWithinThreeMillimetres) {
+  testsupport::TempDir dir("fastrack-teach-live");
+  const std::string fastrack = testsupport::fastrack_binary().string();
+  const std::string source = FASTRACK_SOURCE_DIR;
+  const auto session = dir.path() / "session";
+  ASSERT_EQ(run({fastrack, "simulate", "--scenario", source + "/tests/teach/teach_three.toml",
+                 "--seed", "1", "--out", session.string()},
+                dir.path(), "simulate"),
+            0);
+  const auto sock = dir.path() / "can.sock";
+  const auto imu = dir.path() / "imu";
+  ChildStdio vcan_io;
+  vcan_io.stdout_file = dir.path() / "vcan.out";
+  vcan_io.stderr_file = dir.path() / "vcan.err";
+  ChildProcess vcan({fastrack, "vcan", "--quiet", sock.string()}, vcan_io);
+  ASSERT_TRUE(testsupport::wait_for_path(sock, std::chrono::seconds(20)));
+  ChildStdio replay_io;
+  replay_io.stdout_file = dir.path() / "replay.out";
+  replay_io.stderr_file = dir.path() / "replay.err";
+  ChildProcess replay({fastrack, "replay", session.string(), "--imu-link", imu.string(), "--can",
+                       "unix:" + sock.string(), "--speed", "1", "--linger", "2"},
+                      replay_io);
+  ASSERT_TRUE(testsupport::wait_for_path(imu, std::chrono::seconds(20)));
+  const std::string station = source + "/config/stations/twelve_bolt.toml";
+  const auto out = dir.path() / "live.toml";
+  std::string report;
+  ASSERT_EQ(run({fastrack, "teach", "--station", station, "--imu", imu.string(), "--can",
+                 "unix:" + sock.string(), "--no-sync", "--bolts", "B1,B10,B11", "--out",
+                 out.string(), "--timeout", "120"},
+                dir.path(), "teach", &report),
+            0);
+  std::cout << report;
+  std::size_t from_accelerometer = 0;
+  for (std::size_t at = 0;
+       (at = report.find("tilt from the accelerometer", at)) != std::string::npos; ++at) {
+    ++from_accelerometer;
+  }
+  EXPECT_EQ(from_accelerometer, 3u) << "every hold's tilt from the accelerometer";
+  const config::Station reference = config::load_station(station);
+  const config::Station taught = config::load_station(out);
+  EXPECT_EQ(taught.sequence, (std::vector<std::string>{"B1", "B10", "B11"}));
+  for (const config::Bolt& t : taught.bolts) {
+    const config::Bolt& r = reference.bolts[static_cast<std::size_t>(reference.bolt_index(t.id))];
+    EXPECT_LT((vec(t.position) - vec(r.position)).norm(), 0.003) << t.id;
+    EXPECT_GT(vec(t.axis).normalized().dot(vec(r.axis).normalized()),
+              std::cos(2.0 * std::numbers::pi / 180.0))
+        << t.id;
+  }
+}
+
 TEST(TeachSession, PivotRefusesASessionWithoutAPivotMotion) {
   // The teach session has no pivot in a cup: the fit over its samples is not a pivot,
   // and a session held still in the holder has too little rotation. Either way no file.

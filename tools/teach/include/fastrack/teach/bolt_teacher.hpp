@@ -28,8 +28,9 @@ struct TeachParams {
   double depart_m = 0.025;       ///< the tip must move this far away before the next bolt
   double holder_radius_m = 0.06; ///< stillness this close to the holder's tip is not a bolt
   double gravity = 9.8036;       ///< m/s², the station's
-  /// Seated in the holder for at least this long before its offset is used.
-  double holder_rest_s = 1.0;
+  /// Seated in the holder and still for at least this long before its offset is used
+  /// (0.5 s of 1.5 mg noise: 0.01° of tilt).
+  double holder_rest_s = 0.5;
 };
 
 struct TaughtBolt {
