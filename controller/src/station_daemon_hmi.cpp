@@ -112,6 +112,10 @@ void StationDaemon::teach_command(const std::string& verb, const std::string& ar
     teach_reteach_.clear();
     teacher_.emplace(params, holder());
     teach_message_ = "teach-in: put the tip on " + teach_next() + " and hold still";
+    if (station_.tool.holder) {
+      // The holds' tilt comes from the accelerometer, its offset from a rest in the holder.
+      teach_message_ += " (start from the holder: resting there measures the accelerometer)";
+    }
   } else if (verb == "teach-bolt") {
     if (station_.bolt_index(argument) < 0 &&
         std::find(teach_ids_.begin(), teach_ids_.end(), argument) == teach_ids_.end()) {
