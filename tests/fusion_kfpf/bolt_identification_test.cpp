@@ -12,6 +12,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <utility>
 
 namespace fastrack::fusion {
 namespace {
@@ -144,6 +145,66 @@ TEST(KfPfBolts, SplitsOverCloseCandidatesAndResolvesAtTheNextBolt) {
   EXPECT_LT(tracker.state().orientation.angularDistance(task.orientation(8.0)), 1.0 * kRadPerDeg);
   ASSERT_EQ(tracker.state().hypotheses.size(), 1U);
   EXPECT_EQ(tracker.state().hypotheses[0].sequence, (std::vector<BoltIndex>{0, 3}));
+}
+
+/// A cloud of `n` particles at the point `p`, spread evenly in heading from `first`.
+KfPfState heading_grid(std::size_t n, const Eigen::Vector3d& p, double first) {
+  KfPfState st;
+  st.particles.resize(n);
+  st.scratch.resize(n);
+  const auto count = static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    st.particles.place(i, yaw(first + 2.0 * std::numbers::pi * static_cast<double>(i) / count),
+                       1.0 / count);
+    for (Eigen::Index c = 0; c < 3; ++c) {
+      st.particles.p[static_cast<std::size_t>(c)][i] = p[c];
+    }
+  }
+  st.particles.restart_calculated_tracks();
+  st.hypotheses.assign(1, SequenceHypothesis{});
+  st.have_position = true;
+  st.last_position = p;
+  return st;
+}
+
+TEST(KfPfBolts, ACloudStillSpreadInHeadingKeepsTheBoltBetweenTwoOfItsParticles) {
+  // A 240 mm reach: 20 particles 18° apart put their tips 75 mm apart on the circle, so
+  // the bolt the tool is at (B1, heading 0) lies 37.7 mm from its two nearest particles,
+  // beyond the 35 mm PEP limit, while a particle sits on B2, 27° round the circle.
+  const Eigen::Vector3d p(0.0, 0.0, 0.8);
+  const Eigen::Vector3d reach(0.24, 0.0, 0.0);
+  StationModel station;
+  station.tip_offset = reach;
+  station.position_max_error = 0.007;
+  for (const auto& [id, heading] : {std::pair{"B1", 0.0}, std::pair{"B2", 27.0}}) {
+    BoltModel b;
+    b.id = id;
+    b.position = p + yaw(heading * kRadPerDeg) * reach;
+    b.axis = {0, 0, 1};
+    station.bolts.push_back(b);
+  }
+  const KfPfParams params = kfpf_params_for(20);
+  ASSERT_DOUBLE_EQ(params.pep_limit_m, 0.035);
+  {
+    // The cloud has not chosen (an unknown start's first window): both bolts stay open.
+    KfPfState st = heading_grid(20, p, 9.0 * kRadPerDeg);
+    std::vector<BoltEvent> events;
+    identify_fastened_bolt(st, station, params, from_seconds(1.0), events);
+    ASSERT_EQ(events.size(), 1U);
+    EXPECT_TRUE(events[0].provisional);
+    EXPECT_EQ(events[0].candidates, (std::vector<BoltIndex>{0, 1}));
+    EXPECT_EQ(st.hypotheses.size(), 2U);
+  }
+  {
+    // The same cloud once it claims to know its orientation: the thesis' limit, B2 alone.
+    KfPfState st = heading_grid(20, p, 9.0 * kRadPerDeg);
+    st.orientation_known = true;
+    std::vector<BoltEvent> events;
+    identify_fastened_bolt(st, station, params, from_seconds(1.0), events);
+    ASSERT_EQ(events.size(), 1U);
+    EXPECT_FALSE(events[0].provisional);
+    EXPECT_EQ(events[0].bolt, 1);
+  }
 }
 
 TEST(KfPfBolts, OneCandidateFixesTheHeading) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <utility>
 
 namespace fastrack::fusion {
@@ -80,6 +81,28 @@ double bolt_correction_gain(const KfPfState& st, const StationModel& station,
   return var_pf / (var_pf + var_bolt);
 }
 
+/// (6-21) The PEP limit. It is written for a cloud that has chosen its orientation. While
+/// the cloud still spreads the heading over the turn (an unknown start's first window, a
+/// reacquisition), the particles are a heading step 2π/n apart, and the tip of the one
+/// nearest the truth can be half a step's arc from the bolt the tool is at, whatever the
+/// evidence: the limit widens by that arc, so the right bolt does not lose its nearest
+/// particles to a neighbour's (twelve-bolt pneumatic seed 52: B1's nearest two at 38 and
+/// 39 mm with the limit at 35, B3's at 21 and 25; all agreed on B3).
+double pep_limit(const KfPfState& st, const StationModel& station, const KfPfParams& params) {
+  if (st.orientation_known) {
+    return params.pep_limit_m;
+  }
+  const auto& ps = st.particles;
+  // The arc is about the vertical: the tip offset's horizontal reach, the widest particle's.
+  double reach = 0.0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    reach = std::max(reach, (ps.orientation(i) * station.tip_offset).head<2>().norm());
+  }
+  const double step =
+      2.0 * std::numbers::pi / static_cast<double>(std::max<std::size_t>(ps.size(), 1));
+  return params.pep_limit_m + 0.5 * step * reach;
+}
+
 struct ParticleChoice {
   BoltIndex bolt = kNoBolt;
   double pep = 0.0;
@@ -147,8 +170,9 @@ void identify_fastened_bolt(KfPfState& st, const StationModel& station, const Kf
   // (6-21, 6-22) particles beyond the PEP limit are on a wrong path: they are
   // replaced by particles within it (all kept if none is within).
   std::vector<std::size_t> valid;
+  const double limit = pep_limit(st, station, params);
   for (std::size_t i = 0; i < n; ++i) {
-    if (choice[i].pep <= params.pep_limit_m) {
+    if (choice[i].pep <= limit) {
       valid.push_back(i);
     }
   }
