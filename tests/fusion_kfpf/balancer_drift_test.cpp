@@ -144,6 +144,34 @@ TEST(BalancerDrift, TheOffsetNeverExceedsTheStationsBound) {
   }
 }
 
+TEST(BalancerDrift, AtTheBoundTheEstimateStillFollowsTheRestsDrift) {
+  // A seat 3.3 mm off in y puts the estimate at [0, −5.3, 1] mm while the error is
+  // [0, −2, 1]; then, resting on, the error rises in z at 1 mm/s for 6 s (its norm stays
+  // under 5.4 mm). The estimate's change must follow the reading's, with a rate the
+  // drift can have, even where the estimate meets the 7 mm bound (z above 4.9 mm):
+  // clamped behind the filter's back, it stopped at the bound while its rate ran away to
+  // metres per second (tilted faces, pneumatic seed 121: S1 and S2 off by 12 mm).
+  BalancerDrift d = fresh();
+  const Eigen::Vector3d point(0.1, -0.4, 0.2);
+  const Eigen::Vector3d e0(0.0, -0.002, 0.001);
+  const Eigen::Vector3d rate(0.0, 0.0, 0.001);
+  d.measure_at_rest(point + e0);
+  d.seat(point + Eigen::Vector3d(0.0, 0.0033, 0.0));
+  const Eigen::Vector3d start = d.offset();
+  ASSERT_NEAR(start.y(), -0.0053, 0.0005);
+  double t = 0.0;
+  for (int k = 0; k < 600; ++k) {
+    t += kDt;
+    d.predict(kDt);
+    ASSERT_TRUE(d.measure_at_rest(reading(point, e0, rate, t)));
+    ASSERT_LE(d.offset().norm(), kBound + 1e-12);
+    ASSERT_LT(d.rate().norm(), 0.003) << "at " << t << " s";
+  }
+  // Up to the bound the estimate moved with the reading: along the ball's surface from
+  // there (the projection), never back.
+  EXPECT_GT(d.offset().z() - start.z(), 0.0035);
+}
+
 TEST(BalancerDrift, WithoutAStationErrorItIsInactive) {
   BalancerDrift d;
   d.reset({}, 0.0, 0.0);

@@ -59,7 +59,6 @@ void BalancerDrift::predict(double dt) {
     p_(i, i) += (1.0 - re * re) * offset_var_;
     p_(3 + i, 3 + i) += (1.0 - rr * rr) * rate_var;
   }
-  clamp();
 }
 
 bool BalancerDrift::measure_at_rest(const Eigen::Vector3d& reading) {
@@ -130,14 +129,17 @@ std::optional<BoltFixResult> BalancerDrift::fix_at_bolt(const Eigen::Vector3d& r
       params_.bolt_sigma_m * params_.bolt_sigma_m * Eigen::Matrix3d::Identity();
   const Eigen::Matrix3d s = h * p_ * h.transpose() + noise;
   const Eigen::LDLT<Eigen::Matrix3d> ldlt(s);
-  const Eigen::Vector3d s_inv_r = ldlt.solve(residual);
-  if (residual.dot(s_inv_r) > params_.gate_sigmas * params_.gate_sigmas) {
+  // The caller's residual is against offset(), the bounded estimate; the filter's
+  // innovation is against its own state.
+  const Eigen::Vector3d innovation = residual + (offset() - x_.head<3>());
+  const Eigen::Vector3d s_inv_r = ldlt.solve(innovation);
+  if (innovation.dot(s_inv_r) > params_.gate_sigmas * params_.gate_sigmas) {
     return std::nullopt; // the residual's Mahalanobis length beyond the gate
   }
   BoltFixResult result;
   // K_θ = P_θ(−[a]×)ᵀS⁻¹ = P_θ[a]×S⁻¹.
   result.rotation = orientation_cov * a * s_inv_r;
-  update(h, residual, noise);
+  update(h, innovation, noise);
   return result;
 }
 
@@ -149,16 +151,18 @@ void BalancerDrift::update(const Matrix39& h, const Eigen::Vector3d& innovation,
   x_ += k_t.transpose() * innovation;
   p_ -= ph * k_t;
   p_ = 0.5 * (p_ + p_.transpose()).eval();
-  clamp();
 }
 
-void BalancerDrift::clamp() {
-  // The station's max_error bounds the error's norm (5-17): an offset beyond it
-  // is a wrong fix, not the encoder.
-  const double norm = x_.head<3>().norm();
-  if (bound_m_ > 0.0 && norm > bound_m_) {
-    x_.head<3>() *= bound_m_ / norm;
-  }
+Eigen::Vector3d BalancerDrift::offset() const {
+  // The station's max_error bounds the error's norm (5-17): the estimate is projected
+  // onto that ball (Simon & Chia, "Kalman filtering with state equality constraints",
+  // IEEE TAES 38(1), 2002, the estimate projection), for what the tracker uses only.
+  // The filter itself runs unconstrained: a state clamped behind the covariance's back
+  // leaves every later innovation unexplained, and the rate ran away to metres per second
+  // while the offset sat at the bound (tilted faces, pneumatic seed 121: S1 12 mm).
+  const Eigen::Vector3d e = x_.head<3>();
+  const double norm = e.norm();
+  return bound_m_ > 0.0 && norm > bound_m_ ? Eigen::Vector3d(e * (bound_m_ / norm)) : e;
 }
 
 } // namespace fastrack::fusion

@@ -55,7 +55,7 @@ struct BoltFixResult {
 
 class BalancerDrift {
 public:
-  /// Prior: zero error, σ per axis; the offset's norm never exceeds bound.
+  /// Prior: zero error, σ per axis; offset() never exceeds bound in norm.
   void reset(const BalancerDriftParams& params, double sigma_m, double bound_m);
 
   /// Time passes: the offset runs on at its rate; both relax, the covariance grows.
@@ -78,7 +78,8 @@ public:
 
   /// Enabled, and the station names an error to estimate (max_error > 0).
   bool active() const { return params_.enabled && offset_var_ > 0.0; }
-  Eigen::Vector3d offset() const { return x_.head<3>(); }
+  /// The error estimate, within the station's bound (the filter's own state is not).
+  Eigen::Vector3d offset() const;
   Eigen::Vector3d rate() const { return x_.segment<3>(3); }
   Eigen::Matrix3d offset_covariance() const { return p_.topLeftCorner<3, 3>(); }
 
@@ -87,7 +88,6 @@ private:
   using Covariance = Eigen::Matrix<double, 9, 9>;
   void update(const Eigen::Matrix<double, 3, 9>& h, const Eigen::Vector3d& innovation,
               const Eigen::Matrix3d& noise);
-  void clamp();
   BalancerDriftParams params_;
   double offset_var_ = 0.0;
   double bound_m_ = 0.0;
