@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -51,6 +52,41 @@ TEST(ErrorStateRefiner, KnockOnARestingToolLeavesTheHeadingAndRaisesTheMeasuredN
   EXPECT_LT(heading_error_deg(s.q, q0), 0.2);
   EXPECT_LT(s.q.angularDistance(q0) * kDegPerRad, 0.3);
   EXPECT_LT((s.p - p0).norm(), 0.003);
+}
+
+/// Heading error (deg) after 1.5 s of a motor running on a tool the balancer sees still:
+/// a tone that the 100 Hz samples alias to 4.5 Hz, 10 m/s² across the spindle.
+double heading_after_aliased_tone(double slow_force_tau_s) {
+  RefinerParams params;
+  params.slow_force_tau_s = slow_force_tau_s;
+  const ErrorStateRefiner refiner(params);
+  RefinerState s;
+  const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()));
+  const Eigen::Vector3d p0(0.2, -0.1, 1.0);
+  refiner.seed(s, q0, 1e-4 * Eigen::Matrix3d::Identity(), p0, Eigen::Vector3d::Zero(),
+               Eigen::Vector3d::Zero(), false);
+  const double dt = 0.01;
+  const Eigen::Vector3d at_rest = q0.conjugate() * Eigen::Vector3d(0.0, 0.0, kG);
+  double worst = 0.0;
+  for (int k = 0; k < 150; ++k) {
+    const double t = k * dt;
+    const double w = 2.0 * std::numbers::pi * 195.5 * t; // 195.5 Hz: 4.5 Hz at 100 Hz
+    const Eigen::Vector3d force = at_rest + 10.0 * Eigen::Vector3d(std::sin(w), std::cos(w), 0.0);
+    refiner.predict(s, Eigen::Vector3d::Zero(), force, kG, dt, false, true);
+    refiner.update_position(s, p0);
+    worst = std::max(worst, std::abs(heading_error_deg(s.q, q0)));
+  }
+  return worst;
+}
+
+TEST(ErrorStateRefiner, AMotorToneAliasedToAFewHertzCountsAsNoiseWithTheSlowForceVariance) {
+  // Sample to sample the 4.5 Hz alias changes by a quarter of its amplitude only, so the
+  // samples' own consistency takes it for motion and the heading turns to explain why
+  // the balancer does not move; the variance about the force's 0.1 s low-pass sees it.
+  const double white_only = heading_after_aliased_tone(0.0);
+  const double with_slow = heading_after_aliased_tone(0.1);
+  EXPECT_GT(white_only, 1.5); // the turn the option is for (3.1° when written)
+  EXPECT_LT(with_slow, 0.5 * white_only) << white_only << "° against " << with_slow << "°";
 }
 
 TEST(ErrorStateRefiner, TheCloudFarOffIsBeyondTheFallbackGate) {

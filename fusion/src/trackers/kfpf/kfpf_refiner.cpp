@@ -72,6 +72,16 @@ void ErrorStateRefiner::predict(RefinerState& s, const Eigen::Vector3d& raw_rate
     const double dr = (raw_rate - s.previous_rate).squaredNorm() / 6.0;
     s.force_variance += alpha * (df - s.force_variance);
     s.rate_variance += alpha * (dr - s.rate_variance);
+    if (params_.slow_force_tau_s > 0.0) {
+      // For white noise of σ² per sample this is σ² too (α/(2 − α) more): the two agree
+      // where the noise is white and differ where it is coloured.
+      const double beta = std::min(1.0, dt / params_.slow_force_tau_s);
+      s.slow_force += beta * (force - s.slow_force);
+      const double dv = (force - s.slow_force).squaredNorm() / 3.0;
+      s.slow_variance += alpha * (dv - s.slow_variance);
+    }
+  } else if (s.previous_samples == 0) {
+    s.slow_force = force;
   }
   s.previous_force2 = s.previous_force;
   s.previous_rate2 = s.previous_rate;
@@ -103,7 +113,8 @@ void ErrorStateRefiner::predict(RefinerState& s, const Eigen::Vector3d& raw_rate
     s.q = (s.q * dq).normalized();
   }
   // Process noise per sample: the density's, or the measured noise of one sample.
-  const double qv = std::max(params_.accel_noise * params_.accel_noise, s.force_variance * dt);
+  const double qv = std::max(
+      {params_.accel_noise * params_.accel_noise, s.force_variance * dt, s.slow_variance * dt});
   const double qa = std::max(params_.gyro_noise * params_.gyro_noise, s.rate_variance * dt);
   s.pending_qv += qv * dt;
   s.pending_qa += at_rest ? 0.0 : qa * dt;

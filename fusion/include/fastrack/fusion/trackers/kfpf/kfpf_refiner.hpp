@@ -40,6 +40,13 @@ struct RefinerParams {
   /// and timing allow. The process noise per sample is the larger of the density's
   /// and that (no threshold).
   double vibration_time_s = 0.5;
+  /// A motor tone aliased to a few hertz changes little from one sample to the next, so
+  /// the consistency above misses it, yet it is no motion the balancer shows (a 4.5 Hz
+  /// alias of 10 m/s² integrates to 12 mm). With this > 0 (s), the force's variance about
+  /// its low-pass of this time constant counts too: what moves faster than the hand's
+  /// motion is taken as noise, whatever its spectrum. 0: off (the default; measured in
+  /// issue 11's report: tilted faces' worst tip 16.4 → 9.8 mm at 0.1 s, BROAD 26 0.83° → 0.92°).
+  double slow_force_tau_s = 0.0;
   /// The covariance is propagated once per this (s): the error dynamics change over
   /// seconds, and per sample it would double the tracker's cost.
   double covariance_period_s = 0.02;
@@ -80,11 +87,13 @@ struct RefinerState {
   Eigen::Vector3d previous_force2{0, 0, 0}; ///< the one before
   Eigen::Vector3d previous_rate{0, 0, 0};
   Eigen::Vector3d previous_rate2{0, 0, 0};
-  int previous_samples = 0;    ///< how many of those are set (0..2)
-  double force_variance = 0.0; ///< m²/s⁴ per axis, of one sample's noise
-  double rate_variance = 0.0;  ///< rad²/s² per axis
-  int seeds = 0;               ///< times seeded (diagnostics, tests)
-  int fallbacks = 0;           ///< times seeded again because the cloud disagreed
+  int previous_samples = 0;            ///< how many of those are set (0..2)
+  double force_variance = 0.0;         ///< m²/s⁴ per axis, of one sample's noise
+  Eigen::Vector3d slow_force{0, 0, 0}; ///< the force's low-pass (slow_force_tau_s)
+  double slow_variance = 0.0;          ///< m²/s⁴ per axis, of the force about it
+  double rate_variance = 0.0;          ///< rad²/s² per axis
+  int seeds = 0;                       ///< times seeded (diagnostics, tests)
+  int fallbacks = 0;                   ///< times seeded again because the cloud disagreed
 };
 
 /// One error-state refiner. Stateless apart from RefinerState, so the KF-PF's
