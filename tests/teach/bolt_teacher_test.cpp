@@ -120,7 +120,7 @@ TEST(BoltTeacher, TakesTheHoldsTiltFromTheAccelerometerWithTheHoldersOffset) {
     s.valid = false; // not yet: the tracker starts in the holder
     s.in_holder = true;
     s.stationary = true;
-    s.orientation = holder;
+    s.orientation = to_quat(holder);
     EXPECT_FALSE(teacher.update(s, force(holder)));
   }
   ASSERT_TRUE(teacher.accel_offset());
@@ -138,7 +138,7 @@ TEST(BoltTeacher, TakesTheHoldsTiltFromTheAccelerometerWithTheHoldersOffset) {
     s.t = (track.t += kStep);
     s.valid = true;
     s.stationary = true;
-    s.orientation = tracked;
+    s.orientation = to_quat(tracked);
     s.position = point;
     s.tip = point + tracked * lever; // 0.9 mm off
     s.tool_axis = tracked * Eigen::Vector3d::UnitZ();
@@ -157,7 +157,7 @@ TEST(BoltTeacher, TakesTheHoldsTiltFromTheAccelerometerWithTheHoldersOffset) {
     TrackState s;
     s.t = (track.t += kStep);
     s.valid = true;
-    s.orientation = tracked;
+    s.orientation = to_quat(tracked);
     s.position = point;
     s.tip = point + tracked * lever;
     s.tool_axis = tracked * Eigen::Vector3d::UnitZ();

@@ -60,7 +60,7 @@ std::optional<NamedBolt> TeachRun::imu(const ImuSample& sample) {
   if (done()) {
     return std::nullopt;
   }
-  if (auto taught = teacher_.update(s, imu_to_tool_ * sample.accel)) {
+  if (auto taught = teacher_.update(s, imu_to_tool_ * to_eigen(sample.accel))) {
     taught_.push_back(NamedBolt{next_id(), *taught});
     return taught_.back();
   }
