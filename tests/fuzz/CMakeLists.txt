@@ -36,22 +36,19 @@ endfunction()
 
 get_filename_component(root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 set(src ${root}/drivers)
-file(GLOB fuzz_protocol_sources CONFIGURE_DEPENDS ${src}/protocol/src/*.cpp)
+file(GLOB fuzz_protocol_sources CONFIGURE_DEPENDS ${src}/protocol/src/*.cpp ${root}/core/src/*.cpp)
 
 fastrack_fuzz(fuzz_gx2_parser
   SOURCES fuzz_gx2_parser.cpp ${fuzz_protocol_sources}
-  LIBS Eigen3::Eigen
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/gx2)
-target_include_directories(fuzz_gx2_parser PRIVATE ${src}/protocol/include
-  ${root}/fusion/include)
+target_include_directories(fuzz_gx2_parser PRIVATE ${src}/protocol/include ${root}/core/include)
 
 fastrack_fuzz(fuzz_candump
   SOURCES fuzz_candump.cpp ${fuzz_protocol_sources}
     ${src}/session/src/imu_log.cpp ${src}/session/src/session_error.cpp
-  LIBS Eigen3::Eigen
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/candump)
 target_include_directories(fuzz_candump PRIVATE ${src}/protocol/include
-  ${src}/session/include ${root}/fusion/include)
+  ${src}/session/include ${root}/core/include)
 
 # The Open Protocol framer and parsers (drivers/toolctl: the bytes a tool controller sends).
 fastrack_fuzz(fuzz_open_protocol
