@@ -8,10 +8,10 @@
 
 namespace fastrack::test {
 
+using fusion::InitMode;
 using fusion::KfPf;
 using fusion::StationModel;
 using fusion::TrackerInit;
-using fusion::InitMode;
 
 inline StationModel station_for(const SyntheticMotion& m) {
   StationModel s;

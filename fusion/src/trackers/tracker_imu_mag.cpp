@@ -138,8 +138,7 @@ void ImuMagTracker::update_imu(const ImuSample& sample) {
   Eigen::Vector3d omega = station_.imu_to_tool * to_eigen(sample.gyro);
   if (params_.gyro_bias_s > 0.0) {
     // Rules 6-1..6-3: ω = 0 during the rest, then the bias removed.
-    omega = initial_rest_.update(t, omega, accel) ? Eigen::Vector3d::Zero()
-                                                  : initial_rest_.corrected(omega);
+    omega = initial_rest_.rate_after(t, omega, accel);
   }
   if (!state_.oriented) {
     state_.q = tilt_and_yaw(accel, 0.0); // Unknown: tilt now, heading unknown (0)

@@ -155,8 +155,7 @@ void KfFuzzyTracker::update_imu(const ImuSample& sample) {
   Eigen::Vector3d gyro = station_.imu_to_tool * to_eigen(sample.gyro);
   if (params_.gyro_bias_s > 0.0) {
     // Rules 6-1..6-3: ω = 0 during the rest, then the bias removed.
-    gyro = initial_rest_.update(t, gyro, accel) ? Eigen::Vector3d::Zero()
-                                                : initial_rest_.corrected(gyro);
+    gyro = initial_rest_.rate_after(t, gyro, accel);
   }
   if (!state_.oriented) {
     set_orientation(tilt_and_yaw(accel, 0.0), 0.5); // Unknown: tilt now, heading 0

@@ -20,6 +20,18 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
   return m;
 }
+/// Starts the next batch of samples the refiner sums between its updates.
+void clear_pending(RefinerState& s) {
+  s.pending_dt = 0.0;
+  s.pending_force.setZero();
+  s.pending_c.setZero();
+  s.pending_qv = 0.0;
+  s.pending_qa = 0.0;
+  s.pending_rate.setZero();
+  s.pending_rest = 0;
+  s.pending_all_rest = true;
+}
+
 } // namespace
 
 void ErrorStateRefiner::seed(RefinerState& s, const Eigen::Quaterniond& q,
@@ -49,14 +61,7 @@ void ErrorStateRefiner::seed(RefinerState& s, const Eigen::Quaterniond& q,
     s.cov.block<3, 3>(kBg, kBg).diagonal().setConstant(bg * bg);
     s.cov.block<3, 3>(kBa, kBa).diagonal().setConstant(ba * ba);
   }
-  s.pending_dt = 0.0;
-  s.pending_force.setZero();
-  s.pending_c.setZero();
-  s.pending_qv = 0.0;
-  s.pending_qa = 0.0;
-  s.pending_rate.setZero();
-  s.pending_rest = 0;
-  s.pending_all_rest = true;
+  clear_pending(s);
   s.engaged = true;
   ++s.seeds;
 }
@@ -160,14 +165,7 @@ void ErrorStateRefiner::propagate_covariance(RefinerState& s) const {
   const Eigen::Vector3d mean_rate =
       rest ? Eigen::Vector3d(s.pending_rate / s.pending_rest) : Eigen::Vector3d::Zero();
   const int rest_samples = s.pending_rest;
-  s.pending_dt = 0.0;
-  s.pending_force.setZero();
-  s.pending_c.setZero();
-  s.pending_qv = 0.0;
-  s.pending_qa = 0.0;
-  s.pending_rate.setZero();
-  s.pending_rest = 0;
-  s.pending_all_rest = true;
+  clear_pending(s);
   if (!rest) {
     return;
   }

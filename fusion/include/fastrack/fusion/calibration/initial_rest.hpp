@@ -49,6 +49,11 @@ public:
   Eigen::Vector3d mean_force() const;
   /// Rule 6-3: the rate with the bias removed.
   Eigen::Vector3d corrected(const Eigen::Vector3d& rate) const { return rate - state_.bias; }
+  /// update(), then the rate a tracker integrates: zero while the rest goes on
+  /// (Rule 6-1), corrected() once it is over.
+  Eigen::Vector3d rate_after(TimeNs t, const Eigen::Vector3d& rate, const Eigen::Vector3d& force) {
+    return update(t, rate, force) ? Eigen::Vector3d::Zero() : corrected(rate);
+  }
 
   const InitialRestParams& params() const { return params_; }
   const InitialRestState& state() const { return state_; }
