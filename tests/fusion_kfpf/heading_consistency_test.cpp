@@ -117,7 +117,7 @@ TEST(HeadingConsistency, AGapInTheReadingsStartsTheBlocksAgain) {
   // ...then the marker is lost for a second: the block across the gap is dropped,
   // not compared with the force over it.
   check.add_position(s, Eigen::Vector3d(x(2.0) + 0.3, 0.0, 0.0), from_seconds(2.0));
-  EXPECT_FALSE(s.have_previous);
+  EXPECT_FALSE(s.blocks.have_previous);
   EXPECT_NEAR(s.weight, pairs, 1e-12);
   EXPECT_LT(std::abs(check.heading_error(s)), 1e-6);
 }

@@ -22,6 +22,8 @@ struct EvaluateArgs {
   std::string trace;
   std::string tool_events = "on";
   std::string magnetometer = "station";
+  double start_at_s = 0.0;
+  double settle_s = 10.0;
 };
 
 int run_evaluate(const EvaluateArgs& args) {
@@ -36,6 +38,8 @@ int run_evaluate(const EvaluateArgs& args) {
   options.init = inits.at(args.init);
   options.seed = args.seed;
   options.tool_events = args.tool_events == "on";
+  options.start_at_s = args.start_at_s;
+  options.settle_s = args.settle_s;
   if (args.magnetometer != "station") {
     options.use_magnetometer = args.magnetometer == "on";
   }
@@ -85,6 +89,16 @@ const RegisterSubcommand reg{
                      "the station's [tracker] use_magnetometer says")
           ->capture_default_str()
           ->check(CLI::IsMember({"station", "on", "off"}));
+      app.add_option("--start-at", args->start_at_s,
+                     "a restart in mid-session: the tracker starts this many seconds after the "
+                     "first IMU sample, knowing nothing of what came before; the scores start "
+                     "there")
+          ->capture_default_str()
+          ->check(CLI::NonNegativeNumber);
+      app.add_option("--settle", args->settle_s,
+                     "the \"after the first N s of motion\" figure: N, s")
+          ->capture_default_str()
+          ->check(CLI::NonNegativeNumber);
       app.add_option("--trace", args->trace,
                      "per-sample CSV t,qw,qx,qy,qz,px,py,pz,tipx,tipy,tipz (FILE.N for the Nth "
                      "further session)");

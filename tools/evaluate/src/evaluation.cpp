@@ -258,6 +258,7 @@ EvaluationReport evaluate_session(const std::filesystem::path& dir,
                                                                      : InitChoice::Unknown;
   report.init = init_name(init_choice);
   report.scored = files.truth_csv.has_value();
+  report.settle_s = options.settle_s;
 
   fusion::TrackerInit init;
   switch (init_choice) {
@@ -322,21 +323,34 @@ EvaluationReport evaluate_session(const std::filesystem::path& dir,
   session::ToolLogRecord tool_record;
   bool have_tool = tool_log && tool_log->next(tool_record);
   const auto bolt_of = [&](const std::string& id) { return station.bolt_index(id); };
+  std::optional<TimeNs> t_start; // --start-at: the restart's time on the session clock
   while (imu.next(sample)) {
+    if (!t_start) {
+      t_start = sample.t + from_seconds(options.start_at_s);
+    }
+    const bool started = sample.t >= *t_start;
     const auto t0 = Clock::now();
     while (have_tool && tool_record.t <= sample.t) {
-      if (const auto e = session::to_run_event(tool_record, bolt_of)) {
+      const auto e = session::to_run_event(tool_record, bolt_of);
+      if (e && started) {
         tracker->update_tool(*e);
         ++report.tool_events;
       }
       have_tool = tool_log->next(tool_record);
     }
     while (have_position && position.t <= sample.t) {
-      if (position.valid) {
+      if (position.valid && started) {
         tracker->update_position(position);
         ++report.positions;
       }
       have_position = balancer.next(position);
+    }
+    if (!started) {
+      // Before the restart: the process was not running. Its truth rows are not scored.
+      if (truth_left) {
+        truth_left = truth->next(row);
+      }
+      continue;
     }
     tracker->update_imu(sample);
     busy += Clock::now() - t0;

@@ -34,6 +34,13 @@ std::string joined(const std::vector<std::string>& items) {
   return out.empty() ? "(none)" : out;
 }
 
+/// A time in seconds as few digits as it needs: 10, 5, 2.5.
+std::string seconds_text(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", s);
+  return buf;
+}
+
 } // namespace
 
 void write_text(const EvaluationReport& r, std::ostream& out) {
@@ -56,8 +63,9 @@ void write_text(const EvaluationReport& r, std::ostream& out) {
       << fixed(r.heading.max_deg, 2) << " deg\n";
   out << "  inclination RMSE " << fixed(r.inclination.rmse_deg, 3) << " deg, max "
       << fixed(r.inclination.max_deg, 2) << " deg\n";
-  out << "  after the first 10 s of motion: RMSE " << fixed(r.total_after_settle.rmse_deg, 3)
-      << " deg over " << r.settled_samples << " samples\n";
+  out << "  after the first " << seconds_text(r.settle_s) << " s of motion: RMSE "
+      << fixed(r.total_after_settle.rmse_deg, 3) << " deg over " << r.settled_samples
+      << " samples\n";
   out << "tip RMSE " << fixed(r.tip_rmse_mm, 1) << " mm\n";
   if (!r.tip_at_bolts.empty()) {
     out << "tip error at bolt contacts (mm):\n  bolt      time(s)      x      y      z  total\n";
@@ -105,7 +113,8 @@ void write_json(const EvaluationReport& r, std::ostream& out) {
     j["heading_max_deg"] = rounded(r.heading.max_deg, 4);
     j["inclination_rmse_deg"] = rounded(r.inclination.rmse_deg, 4);
     j["inclination_max_deg"] = rounded(r.inclination.max_deg, 4);
-    j["orientation_rmse_after_10s_deg"] = rounded(r.total_after_settle.rmse_deg, 4);
+    j["orientation_rmse_after_" + seconds_text(r.settle_s) + "s_deg"] =
+        rounded(r.total_after_settle.rmse_deg, 4);
     j["tip_rmse_mm"] = rounded(r.tip_rmse_mm, 2);
     auto& contacts = j["tip_at_bolts"] = nlohmann::ordered_json::array();
     for (const auto& c : r.tip_at_bolts) {

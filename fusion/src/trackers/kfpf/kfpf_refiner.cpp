@@ -66,6 +66,13 @@ void ErrorStateRefiner::seed(RefinerState& s, const Eigen::Quaterniond& q,
   ++s.seeds;
 }
 
+void ErrorStateRefiner::widen_gyro_bias(RefinerState& s, const Eigen::Vector3d& sigma) const {
+  for (int i = 0; i < 3; ++i) {
+    double& variance = s.cov(kBg + i, kBg + i);
+    variance = std::max(variance, sigma[i] * sigma[i]);
+  }
+}
+
 void ErrorStateRefiner::predict(RefinerState& s, const Eigen::Vector3d& raw_rate,
                                 const Eigen::Vector3d& force, double gravity, double dt,
                                 bool at_rest, bool trust_force) const {

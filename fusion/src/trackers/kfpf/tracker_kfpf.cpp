@@ -5,11 +5,14 @@
 #include <fastrack/fusion/trackers/kfpf/kfpf_drift.hpp>
 #include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -29,6 +32,14 @@ double heading_of(const Eigen::Quaterniond& d) {
   const Eigen::Vector3d x = d * Eigen::Vector3d::UnitX();
   return std::atan2(x.y(), x.x());
 }
+// A motion fit's heading is spread over ±this many of its σ (attitude_from_motion.hpp).
+constexpr double kMotionFitSpreadSigmas = 3.0;
+
+AttitudeFromMotionParams with_gravity(AttitudeFromMotionParams p, double gravity) {
+  p.gravity = gravity;
+  return p;
+}
+
 PositionStationaryParams rule_6_4_params(const KfPfParams& params, const StationModel& station) {
   PositionStationaryParams p;
   p.t_stationary = params.still_time_s;
@@ -113,6 +124,7 @@ KfPf::KfPf(const StationModel& station, const KfPfParams& params, std::uint64_t 
     , params_(params)
     , refiner_(params.refiner)
     , heading_check_(params.heading_check)
+    , attitude_(with_gravity(params.attitude_from_motion, station.gravity))
     , magnetic_(params.magnetometer) {
   if (params_.particles < 1) {
     throw std::invalid_argument("kfpf: particles must be at least 1");
@@ -147,6 +159,9 @@ void KfPf::reset(const TrackerInit& init) {
   st_.initial_rest =
       InitialRestEstimator(InitialRestParams{params_.bias_time_s, params_.bias_over_initial_rest});
   st_.rest = PositionStationaryDetector(rule_6_4_params(params_, station_));
+  if (resolved.mode == InitMode::Unknown) {
+    attitude_.reserve(st_.attitude, station_.imu_rate_hz);
+  }
   st_.particles.resize(n);
   st_.scratch.resize(n);
   st_.noise.assign(3 * n, 0.0);
@@ -261,18 +276,65 @@ void KfPf::draw_particles(const Eigen::Quaterniond& centre, double sigma, bool s
   }
 }
 
-void KfPf::finish_initialisation() {
-  // Rule 6-2: bias = mean rate of the rest.
-  st_.gyro_bias = st_.initial_rest.bias();
-  const Eigen::Vector3d mean_force = st_.initial_rest.mean_force();
-  const bool unknown = st_.init.mode == InitMode::Unknown;
-  draw_particles(st_.init.orientation, unknown ? 0.0 : params_.known_init_sigma, unknown,
-                 mean_force);
+bool KfPf::start_without_rest() const {
+  if (st_.init.mode != InitMode::Unknown || station_.imu_rate_hz <= 0.0) {
+    return false;
+  }
+  const double rested_s =
+      static_cast<double>(st_.initial_rest.state().samples) / station_.imu_rate_hz;
+  return rested_s < 0.5 * params_.bias_time_s;
+}
+
+bool KfPf::draw_about_motion_fit(const AttitudeFromMotionResult& fit) {
+  // The fit's heading to ±3σ, the particles evenly over it (the full circle, as
+  // (6-19), when the motion showed little of it); its tilt with its spread, at
+  // least what a converged cloud misses.
   auto& ps = st_.particles;
-  // The rest ended with a disturbance that was the motion's start: its turn.
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    const Eigen::Quaterniond q = (particle(i) * st_.disturbance_turn).normalized();
+  const std::size_t n = ps.size();
+  const double heading_sigma = std::sqrt(std::max(fit.attitude_cov(2, 2), 0.0));
+  const double half_span = std::min(std::numbers::pi, kMotionFitSpreadSigmas * heading_sigma);
+  // The tilt given the heading (the Schur complement): the headings are laid out on
+  // a grid, so each particle's tilt is the one that goes with its heading.
+  const Eigen::Matrix3d& c = fit.attitude_cov;
+  Eigen::Matrix2d tilt_cov = c.topLeftCorner<2, 2>();
+  if (c(2, 2) > 0.0) {
+    tilt_cov -= c.topRightCorner<2, 1>() * c.bottomLeftCorner<1, 2>() / c(2, 2);
+  }
+  const double floor = params_.orientation_sigma_floor;
+  tilt_cov.diagonal().array() += floor * floor;
+  const Eigen::Matrix2d tilt_root = tilt_cov.llt().matrixL();
+  const double offset = st_.random.uniform();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double yaw =
+        half_span * (2.0 * (static_cast<double>(i) + offset) / static_cast<double>(n) - 1.0);
+    const Eigen::Vector2d tilt =
+        tilt_root * Eigen::Vector2d(st_.random.normal(), st_.random.normal());
+    const Eigen::Quaterniond q =
+        (rotation_vector_to_quaternion(Eigen::Vector3d(tilt.x(), tilt.y(), yaw)) * fit.orientation)
+            .normalized();
     ps.set_orientation(i, q);
+  }
+  return half_span >= std::numbers::pi;
+}
+
+void KfPf::finish_initialisation(const Eigen::Vector3d& mean_force, const Eigen::Vector3d& bias,
+                                 const AttitudeFromMotionResult* fit) {
+  st_.gyro_bias = bias;
+  const bool unknown = st_.init.mode == InitMode::Unknown;
+  auto& ps = st_.particles;
+  // A fit that saw the heading drew the cloud about it: one ordinary window
+  // chooses among headings that close.
+  bool choosing_from_circle = unknown;
+  if (fit) {
+    choosing_from_circle = draw_about_motion_fit(*fit);
+  } else {
+    draw_particles(st_.init.orientation, unknown ? 0.0 : params_.known_init_sigma, unknown,
+                   mean_force);
+    // The rest ended with a disturbance that was the motion's start: its turn.
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const Eigen::Quaterniond q = (particle(i) * st_.disturbance_turn).normalized();
+      ps.set_orientation(i, q);
+    }
   }
   Eigen::Vector3d p0 = st_.init.position.value_or(Eigen::Vector3d::Zero());
   if (st_.have_position) {
@@ -288,7 +350,7 @@ void KfPf::finish_initialisation() {
   st_.riccati.reset();
   st_.t_kf = st_.t_imu;
   st_.window_elapsed_s = 0.0;
-  st_.window_length_s = unknown ? params_.first_window_unknown_s : params_.window_s;
+  st_.window_length_s = choosing_from_circle ? params_.first_window_unknown_s : params_.window_s;
   st_.orientation_known = !unknown;
   st_.heading_anchored = !unknown;
   st_.best = 0;
@@ -406,7 +468,11 @@ void KfPf::seed_refiner_from_cloud(bool keep_biases) {
     const double grain = std::numbers::pi / static_cast<double>(ps.size());
     cov(2, 2) += grain * grain;
   }
+  const bool biases_kept = keep_biases && st_.refiner.engaged;
   refiner_.seed(st_.refiner, st_.cloud_mean, cov, p, v, st_.gyro_bias, keep_biases);
+  if (st_.bias_from_motion && !biases_kept) {
+    refiner_.widen_gyro_bias(st_.refiner, st_.gyro_bias_sigma);
+  }
 }
 
 void KfPf::check_refiner() {
@@ -431,6 +497,11 @@ void KfPf::check_refiner() {
     Eigen::Matrix3d r = st_.cloud_cov + tilt * tilt * Eigen::Matrix3d::Identity();
     r(2, 2) += kNoHeadingVariance;
     refiner_.update_attitude(st_.refiner, st_.cloud_mean, r);
+  }
+  if (st_.bias_from_motion) {
+    // No rest gave the bias: the refiner's, which every position update improves,
+    // is the particles' best too.
+    st_.gyro_bias = st_.refiner.gyro_bias;
   }
 }
 
@@ -915,12 +986,33 @@ void KfPf::update_imu(const ImuSample& sample) {
     if (st_.translating || (disturbed && st_.disturbance_motion_s >= params_.tap_max_s)) {
       st_.initial_rest_over = true; // the tool moves: no knock lasts this long
     }
+    if (st_.init.mode == InitMode::Unknown) {
+      // In case the start finds no rest: the tilt from the motion, from the first sample.
+      attitude_.add_imu(st_.attitude, gyro, force, sample.t, dt);
+    }
     // Rule 6-1: sum the rates, output ω = 0 (a knock and its ringing left out).
     if (st_.initial_rest.update(sample.t, gyro, force, disturbed, st_.initial_rest_over)) {
       publish(sample.t);
       return;
     }
-    finish_initialisation();
+    Eigen::Vector3d mean_force = st_.initial_rest.mean_force();
+    Eigen::Vector3d bias = st_.initial_rest.bias(); // Rule 6-2
+    std::optional<AttitudeFromMotionResult> fit;
+    if (start_without_rest()) {
+      if (!attitude_.ready(st_.attitude)) {
+        publish(sample.t);
+        return;
+      }
+      // The tilt and the bias are the motion's; what the tool turned through is in
+      // the attitude already.
+      fit = attitude_.solve(st_.attitude);
+      mean_force = fit->orientation.conjugate() * Eigen::Vector3d(0.0, 0.0, station_.gravity);
+      bias = fit->gyro_bias;
+      st_.bias_from_motion = true;
+      st_.gyro_bias_sigma = fit->gyro_bias_sigma;
+      st_.disturbance_turn = Eigen::Quaterniond::Identity();
+    }
+    finish_initialisation(mean_force, bias, fit ? &*fit : nullptr);
     fastening_now = fastening_now || st_.pending_fastening;
     st_.pending_fastening = false;
   }
@@ -1081,6 +1173,9 @@ void KfPf::update_position(const PositionSample& sample) {
                          st_.stationary || st_.on_bolt, reading_dt);
   }
   if (st_.phase != KfPfPhase::Tracking) {
+    if (st_.init.mode == InitMode::Unknown) {
+      attitude_.add_position(st_.attitude, corrected_reading(st_), sample.t);
+    }
     return;
   }
   const Eigen::Vector3d reading = corrected_reading(st_);

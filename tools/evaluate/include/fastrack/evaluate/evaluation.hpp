@@ -31,6 +31,10 @@ struct EvaluationOptions {
   /// Feed the tool controller's events of tool.log, where the session has one
   /// (`--tool-events off`: the IMU alone decides the rundowns).
   bool tool_events = true;
+  /// A restart in mid-session: the tracker starts this many seconds after the
+  /// session's first IMU sample and is fed nothing before; the scoring (and its
+  /// settle time) starts there too. 0: from the start.
+  double start_at_s = 0.0;
 };
 
 struct TipAtBolt {
@@ -64,6 +68,7 @@ struct EvaluationReport {
   ErrorStats heading;
   ErrorStats inclination;
   long scored_samples = 0;
+  double settle_s = 10.0;        ///< EvaluationOptions::settle_s
   ErrorStats total_after_settle; ///< rows after the first settle_s of motion
   long settled_samples = 0;
   double tip_rmse_mm = 0.0;

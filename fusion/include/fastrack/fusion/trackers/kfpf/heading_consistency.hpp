@@ -1,11 +1,9 @@
 // Does the tracked heading agree with the balancer? A check of the accelerometer
 // against the position sensor in the horizontal plane, with no noise model.
 //
-// The second difference of the balancer's positions over two blocks of time T1, T2
-// and the same combination of the specific force, integrated twice with the
-// tracked orientation, measure one thing, the tracked point's acceleration
-// (Taylor about the middle sample t1):
-//   T1·(p2 − p1) − T2·(p1 − p0) = T1·∫[t1,t2] a(u)(t2 − u) du + T2·∫[t0,t1] a(u)(u − t0) du.
+// The balancer's second difference over two blocks and the same combination of
+// the specific force, integrated twice with the tracked orientation, measure one
+// thing, the tracked point's acceleration (acceleration_pairs.hpp).
 // With the heading off by δ, the horizontal part of the force's side is the
 // balancer's turned by −δ about the vertical. So the angle of Σ conj(u)·w (u the
 // force's horizontal vector, w the balancer's, as complex numbers) estimates δ:
@@ -15,6 +13,7 @@
 // observable, and nothing is decided.
 #pragma once
 
+#include <fastrack/fusion/acceleration_pairs.hpp>
 #include <fastrack/fusion/types.hpp>
 
 #include <Eigen/Core>
@@ -47,17 +46,7 @@ struct HeadingConsistencyParams {
 
 /// Everything the check changes (part of KfPfState).
 struct HeadingConsistencyState {
-  // The open block: since block_start.
-  TimeNs block_start = 0;
-  bool block_open = false;
-  Eigen::Vector2d force_sum{0, 0};    ///< ∫ a du, horizontal, m/s
-  Eigen::Vector2d force_moment{0, 0}; ///< ∫ a (u − start) du, m
-  // The block before it, closed at position_mid.
-  bool have_previous = false;
-  double previous_length_s = 0.0;
-  Eigen::Vector2d previous_moment{0, 0};
-  Eigen::Vector2d position_start{0, 0}; ///< the balancer at the previous block's start
-  Eigen::Vector2d position_mid{0, 0};   ///< at the open block's start
+  AccelerationPairsState<2> blocks; ///< horizontal components
   // The forgetting sums.
   std::complex<double> correlation{0.0, 0.0}; ///< Σ conj(u)·w, m²s²
   double force_energy = 0.0;                  ///< Σ |u|²

@@ -3,6 +3,7 @@
 // the integrator report); thesis values are cited where they apply.
 #pragma once
 
+#include <fastrack/fusion/calibration/attitude_from_motion.hpp>
 #include <fastrack/fusion/detectors/fastening_detector.hpp>
 #include <fastrack/fusion/detectors/rundown_arbiter.hpp>
 #include <fastrack/fusion/trackers/kfpf/balancer_drift.hpp>
@@ -63,6 +64,11 @@ struct KfPfParams {
   /// Keep averaging the bias (and the tilt) while the initial rest lasts beyond
   /// bias_time_s (Rule 4-1: "averages grow while stationary").
   bool bias_over_initial_rest = true;
+  /// An unknown start that finds no rest (a restart while the tool moves: the rest's
+  /// undisturbed samples cover less than half of bias_time_s) takes its tilt from the
+  /// motion, the balancer's acceleration against the force (attitude_from_motion.hpp),
+  /// and chooses the heading as after a rest. Its gravity is the station's.
+  AttitudeFromMotionParams attitude_from_motion;
 
   // Stationary state with the position sensor (Rule 6-4).
   double still_gyro_max = 0.03;   ///< |ω_axis| limit, rad/s

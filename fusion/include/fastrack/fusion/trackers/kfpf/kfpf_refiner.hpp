@@ -109,6 +109,9 @@ public:
   void seed(RefinerState& s, const Eigen::Quaterniond& q, const Eigen::Matrix3d& attitude_cov,
             const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& gyro_bias,
             bool keep_biases) const;
+  /// The gyro bias's 1σ at least `sigma` per axis (rad/s): a start that found no
+  /// rest knows the bias only as well as the motion showed it.
+  void widen_gyro_bias(RefinerState& s, const Eigen::Vector3d& sigma) const;
   /// One IMU sample: `raw_rate` the gyro's reading (the refiner's bias is its own),
   /// `force` the tracked point's specific force (tool frame). `at_rest`: the tool
   /// is still (Rule 6-4) or held on a bolt: no turn, zero velocity, the rate is bias.

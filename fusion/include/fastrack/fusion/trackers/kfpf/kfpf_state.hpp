@@ -3,6 +3,7 @@
 // the random source. `KfPf::set_state()` can put the filter anywhere.
 #pragma once
 
+#include <fastrack/fusion/calibration/attitude_from_motion.hpp>
 #include <fastrack/fusion/calibration/initial_rest.hpp>
 #include <fastrack/fusion/detectors/holder_watch.hpp>
 #include <fastrack/fusion/detectors/rundown_arbiter.hpp>
@@ -89,6 +90,12 @@ struct KfPfState {
   InitialRestEstimator initial_rest;
   Eigen::Vector3d gyro_bias{0, 0, 0};
   Eigen::Vector3d previous_gyro{0, 0, 0};
+  /// An unknown start's tilt when there was no rest (KfPfParams::attitude_from_motion).
+  AttitudeFromMotionState attitude;
+  /// The start found no rest: the bias is the motion's fit, known to gyro_bias_sigma,
+  /// and the particles take the refiner's estimate as it improves.
+  bool bias_from_motion = false;
+  Eigen::Vector3d gyro_bias_sigma{0, 0, 0};
 
   // Rule 6-4; `stationary` and `imu_moving` are its latest verdicts.
   PositionStationaryDetector rest;

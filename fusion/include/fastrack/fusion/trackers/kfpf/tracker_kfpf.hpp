@@ -41,7 +41,15 @@ public:
   const std::vector<BoltIndex>& identified_sequence() const { return st_.identified; }
 
 private:
-  void finish_initialisation();
+  /// The cloud starts: tilt from `mean_force`, the gyro's `bias` (the rest's, or the
+  /// motion's).
+  void finish_initialisation(const Eigen::Vector3d& mean_force, const Eigen::Vector3d& bias,
+                             const AttitudeFromMotionResult* fit);
+  /// The cloud about a fit of the attitude from motion: its heading to ±3σ, its tilt.
+  /// True when that is the whole circle (the motion did not show the heading).
+  bool draw_about_motion_fit(const AttitudeFromMotionResult& fit);
+  /// An unknown start whose rest was too short to give the tilt (attitude_from_motion).
+  bool start_without_rest() const;
   void draw_particles(const Eigen::Quaterniond& centre, double sigma, bool spread_yaw,
                       const Eigen::Vector3d& mean_force);
   void step_particles(const Eigen::Vector3d& omega, const Eigen::Vector3d& force, double dt,
@@ -85,6 +93,7 @@ private:
   KfPfState st_;
   ErrorStateRefiner refiner_;
   HeadingConsistency heading_check_;
+  AttitudeFromMotion attitude_;
   MagneticHeading magnetic_;
 };
 
