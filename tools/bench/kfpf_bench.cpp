@@ -3,6 +3,7 @@
 // and the naive per-particle-covariance form. The input is a hand-like motion
 // at 285.7 Hz (BROAD's rate) with a position every 10 ms; a position update is
 // counted in the sample it precedes, as in a real run.
+#include <fastrack/fusion/calibration/attitude_from_motion.hpp>
 #include <fastrack/fusion/trackers/kfpf/kfpf_benchmark_reference.hpp>
 #include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 
@@ -95,6 +96,33 @@ void BM_KfPfBenchmarkReference(benchmark::State& state) {
   feed(state, filter);
 }
 BENCHMARK(BM_KfPfBenchmarkReference)->Arg(20)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+/// The one-off fit a restart in motion makes (attitude_from_motion.hpp) over its
+/// 2 s of samples: the IMU loop's one long step at such a restart.
+void BM_AttitudeFromMotionSolve(benchmark::State& state) {
+  const Input& in = input();
+  AttitudeFromMotionParams params;
+  const AttitudeFromMotion estimator(params);
+  AttitudeFromMotionState kept;
+  estimator.reserve(kept, kRate);
+  std::size_t j = 0;
+  TimeNs previous = in.imu.front().t;
+  for (const auto& s : in.imu) {
+    while (j < in.positions.size() && in.positions[j].t <= s.t) {
+      estimator.add_position(kept, to_eigen(in.positions[j].p), in.positions[j].t);
+      ++j;
+    }
+    estimator.add_imu(kept, to_eigen(s.gyro), to_eigen(s.accel), s.t, seconds(s.t - previous));
+    previous = s.t;
+    if (estimator.ready(kept)) {
+      break;
+    }
+  }
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(estimator.solve(kept));
+  }
+}
+BENCHMARK(BM_AttitudeFromMotionSolve)->Unit(benchmark::kMillisecond);
 
 } // namespace
 
