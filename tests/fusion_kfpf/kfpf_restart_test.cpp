@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace fastrack::fusion {
 namespace {
 
@@ -53,6 +55,45 @@ TEST(KfPfRestart, RestartedWhileTheToolMovesItIsBackWithinFiveSecondsOfWalking) 
     EXPECT_TRUE(out.valid) << "heading " << yaw0 << " rad";
     EXPECT_LT(e.heading * kDegPerRad, 5.0) << "heading " << yaw0 << " rad";
     EXPECT_LT(e.inclination * kDegPerRad, 2.0) << "heading " << yaw0 << " rad";
+  }
+}
+
+TEST(KfPfRestart, AHolderStartWithTheToolInTheHandIsNotTakenForTheHolder) {
+  // stationd starts from the holder wherever the station has one; after a restart the
+  // tool may be in the operator's hand, resting or moving. The rest's tilt and the
+  // balancer's point are not the seated ones, so nothing is known of the pose: the
+  // track stays not valid until the cloud has acquired, and is then right.
+  for (const double restart_s : {0.0, 5.0}) { // resting in the hand; moving
+    test::SyntheticMotion m;
+    m.gyro_bias = Eigen::Vector3d(0.009, -0.006, 0.004);
+    StationModel station = test::station_for(m);
+    HolderModel holder;
+    holder.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitY()));
+    holder.tip = Eigen::Vector3d(0.8, 0.4, 0.9);
+    station.holder = holder;
+    const double until_s = std::max(restart_s, m.rest_s) + 6.0;
+    const auto samples = test::make_samples(m, until_s);
+    KfPf tracker(station, kfpf_params_for(20), 5);
+    TrackerInit init;
+    init.mode = InitMode::Holder;
+    tracker.reset(init);
+    bool valid_and_wrong = false;
+    double t_fed = restart_s;
+    while (t_fed < until_s) {
+      test::feed(tracker, samples, t_fed + 0.1, t_fed);
+      t_fed += 0.1;
+      const auto& out = tracker.state();
+      const double error =
+          orientation_error(to_eigen(out.orientation), m.orientation(t_fed)).total * kDegPerRad;
+      valid_and_wrong = valid_and_wrong || (out.valid && error > 10.0);
+    }
+    const auto& out = tracker.state();
+    const OrientationError e = orientation_error(to_eigen(out.orientation), m.orientation(until_s));
+    EXPECT_FALSE(valid_and_wrong) << "restart at " << restart_s << " s: took the holder's pose";
+    EXPECT_FALSE(out.in_holder) << "restart at " << restart_s << " s";
+    EXPECT_TRUE(out.valid) << "restart at " << restart_s << " s";
+    EXPECT_LT(e.heading * kDegPerRad, 5.0) << "restart at " << restart_s << " s";
+    EXPECT_LT(e.inclination * kDegPerRad, 2.0) << "restart at " << restart_s << " s";
   }
 }
 

@@ -1,4 +1,5 @@
 // KF-PF tracker (tracker_kfpf.hpp). Equation numbers are the thesis' (algorithms.md §5).
+#include <fastrack/fusion/detectors/holder_detector.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/holder_anchor.hpp>
 #include <fastrack/fusion/trackers/kfpf/bolt_identification.hpp>
@@ -159,7 +160,7 @@ void KfPf::reset(const TrackerInit& init) {
   st_.initial_rest =
       InitialRestEstimator(InitialRestParams{params_.bias_time_s, params_.bias_over_initial_rest});
   st_.rest = PositionStationaryDetector(rule_6_4_params(params_, station_));
-  if (resolved.mode == InitMode::Unknown) {
+  if (resolved.mode != InitMode::Known) {
     attitude_.reserve(st_.attitude, station_.imu_rate_hz);
   }
   st_.particles.resize(n);
@@ -276,13 +277,39 @@ void KfPf::draw_particles(const Eigen::Quaterniond& centre, double sigma, bool s
   }
 }
 
-bool KfPf::start_without_rest() const {
-  if (st_.init.mode != InitMode::Unknown || station_.imu_rate_hz <= 0.0) {
-    return false;
+bool KfPf::found_rest() const {
+  if (station_.imu_rate_hz <= 0.0) {
+    return true;
   }
   const double rested_s =
       static_cast<double>(st_.initial_rest.state().samples) / station_.imu_rate_hz;
-  return rested_s < 0.5 * params_.bias_time_s;
+  return rested_s >= 0.5 * params_.bias_time_s;
+}
+
+bool KfPf::start_without_rest() const {
+  return st_.init.mode == InitMode::Unknown && !found_rest();
+}
+
+bool KfPf::started_in_holder() const {
+  // The holder start (§4.4.2) is a claim about the tool's pose: the rest's tilt must
+  // be the holder's (Rule 4-3) and the balancer's point the seated one. stationd
+  // starts so whenever the station has a holder, and a restart may find the tool
+  // in the operator's hand.
+  if (!station_.holder || !found_rest()) {
+    return false;
+  }
+  HolderParams tilt;
+  tilt.gravity = station_.gravity;
+  const HolderDetector detector(*station_.holder, station_.tip_offset, tilt);
+  const HolderResult seat =
+      detector.evaluate(true, st_.initial_rest.mean_force(), station_.holder->orientation);
+  if (!seat.in_holder) {
+    return false;
+  }
+  // Without a reading yet the tilt alone decides, as a holder watch without the
+  // balancer does (HolderWatchParams::need_position).
+  return !st_.have_position ||
+         (corrected_reading(st_) - seat.position).norm() <= HolderWatchParams{}.radius_m;
 }
 
 bool KfPf::draw_about_motion_fit(const AttitudeFromMotionResult& fit) {
@@ -986,7 +1013,7 @@ void KfPf::update_imu(const ImuSample& sample) {
     if (st_.translating || (disturbed && st_.disturbance_motion_s >= params_.tap_max_s)) {
       st_.initial_rest_over = true; // the tool moves: no knock lasts this long
     }
-    if (st_.init.mode == InitMode::Unknown) {
+    if (st_.init.mode != InitMode::Known) {
       // In case the start finds no rest: the tilt from the motion, from the first sample.
       attitude_.add_imu(st_.attitude, gyro, force, sample.t, dt);
     }
@@ -994,6 +1021,9 @@ void KfPf::update_imu(const ImuSample& sample) {
     if (st_.initial_rest.update(sample.t, gyro, force, disturbed, st_.initial_rest_over)) {
       publish(sample.t);
       return;
+    }
+    if (st_.init.mode == InitMode::Holder && !started_in_holder()) {
+      st_.init.mode = InitMode::Unknown; // not in its holder: nothing is known of the pose
     }
     Eigen::Vector3d mean_force = st_.initial_rest.mean_force();
     Eigen::Vector3d bias = st_.initial_rest.bias(); // Rule 6-2
@@ -1173,7 +1203,7 @@ void KfPf::update_position(const PositionSample& sample) {
                          st_.stationary || st_.on_bolt, reading_dt);
   }
   if (st_.phase != KfPfPhase::Tracking) {
-    if (st_.init.mode == InitMode::Unknown) {
+    if (st_.init.mode != InitMode::Known) {
       attitude_.add_position(st_.attitude, corrected_reading(st_), sample.t);
     }
     return;

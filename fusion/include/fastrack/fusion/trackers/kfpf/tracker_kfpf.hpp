@@ -48,8 +48,13 @@ private:
   /// The cloud about a fit of the attitude from motion: its heading to ±3σ, its tilt.
   /// True when that is the whole circle (the motion did not show the heading).
   bool draw_about_motion_fit(const AttitudeFromMotionResult& fit);
+  /// The start-up rest lasted at least half of bias_time_s (undisturbed samples).
+  bool found_rest() const;
   /// An unknown start whose rest was too short to give the tilt (attitude_from_motion).
   bool start_without_rest() const;
+  /// A holder start whose rest really was in the holder: its tilt and the balancer's
+  /// point are the seated ones.
+  bool started_in_holder() const;
   void draw_particles(const Eigen::Quaterniond& centre, double sigma, bool spread_yaw,
                       const Eigen::Vector3d& mean_force);
   void step_particles(const Eigen::Vector3d& omega, const Eigen::Vector3d& force, double dt,
