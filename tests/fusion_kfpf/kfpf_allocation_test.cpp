@@ -47,5 +47,43 @@ TEST(KfPfAllocation, NoAllocationPerSample) {
   }
 }
 
+TEST(KfPfAllocation, NoAllocationPerSampleAfterARestartInMotion) {
+  // The start without a rest keeps its samples in buffers reserved at reset and fits
+  // once (attitude_from_motion.hpp); after that the tracker allocates nothing.
+  test::SyntheticMotion m;
+  m.rest_s = 0.5;
+  const auto samples = test::make_samples(m, 14.0);
+  StationModel station;
+  station.gravity = m.gravity;
+  station.imu_rate_hz = m.imu_rate_hz;
+  KfPf tracker(station, kfpf_params_for(20), 2);
+  TrackerInit init;
+  init.mode = InitMode::Unknown;
+  tracker.reset(init);
+  std::size_t j = 0;
+  std::size_t i = 0;
+  auto feed = [&](double until_s) {
+    for (; i < samples.imu.size() && seconds(samples.imu[i].t) <= until_s; ++i) {
+      while (j < samples.positions.size() && samples.positions[j].t <= samples.imu[i].t) {
+        if (seconds(samples.positions[j].t) > 2.0) {
+          tracker.update_position(samples.positions[j]);
+        }
+        ++j;
+      }
+      if (seconds(samples.imu[i].t) > 2.0) { // the restart: the tool has been moving
+        tracker.update_imu(samples.imu[i]);
+      }
+    }
+  };
+  const long at_reset = testsupport::allocations();
+  feed(4.5); // the 2 s of samples kept, before the fit
+  EXPECT_EQ(testsupport::allocations() - at_reset, 0) << "while keeping the samples";
+  feed(8.0); // the fit, and the cloud's first windows
+  const long before = testsupport::allocations();
+  feed(14.0);
+  EXPECT_EQ(testsupport::allocations() - before, 0);
+  EXPECT_TRUE(tracker.state().valid);
+}
+
 } // namespace
 } // namespace fastrack::fusion

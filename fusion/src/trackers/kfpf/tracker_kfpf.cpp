@@ -1036,7 +1036,6 @@ void KfPf::update_imu(const ImuSample& sample) {
       // The tilt and the bias are the motion's; what the tool turned through is in
       // the attitude already.
       fit = attitude_.solve(st_.attitude);
-      mean_force = fit->orientation.conjugate() * Eigen::Vector3d(0.0, 0.0, station_.gravity);
       bias = fit->gyro_bias;
       st_.bias_from_motion = true;
       st_.gyro_bias_sigma = fit->gyro_bias_sigma;

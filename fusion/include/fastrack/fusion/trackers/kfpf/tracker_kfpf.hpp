@@ -41,8 +41,9 @@ public:
   const std::vector<BoltIndex>& identified_sequence() const { return st_.identified; }
 
 private:
-  /// The cloud starts: tilt from `mean_force`, the gyro's `bias` (the rest's, or the
-  /// motion's).
+  /// The cloud starts with the gyro's `bias` (the rest's, or the motion's): about the
+  /// motion's `fit` where there is one, else as the init says, the tilt from the
+  /// rest's `mean_force`.
   void finish_initialisation(const Eigen::Vector3d& mean_force, const Eigen::Vector3d& bias,
                              const AttitudeFromMotionResult* fit);
   /// The cloud about a fit of the attitude from motion: its heading to ±3σ, its tilt.
