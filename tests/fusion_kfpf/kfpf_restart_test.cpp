@@ -68,7 +68,10 @@ TEST(KfPfRestart, AHolderStartWithTheToolInTheHandIsNotTakenForTheHolder) {
     m.gyro_bias = Eigen::Vector3d(0.009, -0.006, 0.004);
     StationModel station = test::station_for(m);
     HolderModel holder;
-    holder.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitY()));
+    // At the tilt the tool rests at in the hand, another heading: only the balancer's
+    // point tells the two apart.
+    holder.orientation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()) * m.orientation(0.0));
     holder.tip = Eigen::Vector3d(0.8, 0.4, 0.9);
     station.holder = holder;
     const double until_s = std::max(restart_s, m.rest_s) + 6.0;
