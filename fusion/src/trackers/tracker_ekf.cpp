@@ -2,6 +2,7 @@
 // attitude error (Solà, "Quaternion kinematics for the error-state Kalman
 // filter", 2017, §7, global-error form):
 //   δṗ = δv,  δv̇ = −[C(f − b_a)]× δθ − C δb_a,  δθ̇ = −C δb_g,  δḃ = w.
+#include <fastrack/fusion/detectors/holder_start.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/holder_anchor.hpp>
 #include <fastrack/fusion/trackers/tracker_ekf.hpp>
@@ -48,6 +49,11 @@ void Ekf::reset(const TrackerInit& init) {
 void Ekf::initialise() {
   st_.gyro_bias = st_.initial_rest.bias();
   const Eigen::Vector3d mean_force = st_.initial_rest.mean_force();
+  if (init_.mode == InitMode::Holder &&
+      !rest_was_in_holder(station_, mean_force,
+                          st_.have_position ? std::optional(st_.last_position) : std::nullopt)) {
+    init_.mode = InitMode::Unknown; // not in its holder (a restart): the pose is not known
+  }
   const bool unknown = init_.mode == InitMode::Unknown;
   st_.q = unknown ? tilt_and_yaw(mean_force, 0.0) : init_.orientation;
   st_.p = st_.have_position ? st_.last_position : init_.position.value_or(Eigen::Vector3d::Zero());

@@ -1,4 +1,5 @@
 // KF-PF tracker (tracker_kfpf.hpp). Equation numbers are the thesis' (algorithms.md §5).
+#include <fastrack/fusion/detectors/holder_start.hpp>
 #include <fastrack/fusion/quaternion.hpp>
 #include <fastrack/fusion/trackers/holder_anchor.hpp>
 #include <fastrack/fusion/trackers/kfpf/bolt_identification.hpp>
@@ -32,11 +33,6 @@ double heading_of(const Eigen::Quaterniond& d) {
   const Eigen::Vector3d x = d * Eigen::Vector3d::UnitX();
   return std::atan2(x.y(), x.x());
 }
-// A holder start's rest within this of the holder's tilt, rad (choice, 5°): the seat's
-// play and the accelerometer's bias are a degree or two (Rule 4-3's 0.2 m/s² is the
-// finer test of a seating in progress; seed 527 of the testbed rests 1.3° off it);
-// the balancer's point, within the holder watch's radius, is the sharper test.
-constexpr double kHolderStartTiltRad = 0.087;
 // A motion fit's heading is spread over ±this many of its σ (attitude_from_motion.hpp).
 constexpr double kMotionFitSpreadSigmas = 3.0;
 
@@ -295,31 +291,11 @@ bool KfPf::start_without_rest() const {
 }
 
 bool KfPf::started_in_holder() const {
-  // The holder start (§4.4.2) is a claim about the tool's pose: the rest's tilt must
-  // be the holder's and the balancer's point the seated one. stationd starts so
-  // whenever the station has a holder, and a restart may find the tool in the
-  // operator's hand.
-  if (!station_.holder || !found_rest()) {
-    return false;
+  std::optional<Eigen::Vector3d> point;
+  if (st_.have_position) {
+    point = corrected_reading(st_);
   }
-  const HolderModel& holder = *station_.holder;
-  const Eigen::Vector3d force = st_.initial_rest.mean_force();
-  if (force.norm() <= 0.0) {
-    return false;
-  }
-  // The angle of the tool's z-axis from the vertical, which the turn about that axis
-  // (the holder's play, φ of (4-29)) leaves alone.
-  const double tilt = std::acos(std::clamp(force.z() / force.norm(), -1.0, 1.0));
-  const Eigen::Vector3d seated_up = holder.orientation.conjugate() * Eigen::Vector3d::UnitZ();
-  const double holder_tilt = std::acos(std::clamp(seated_up.z(), -1.0, 1.0));
-  if (std::abs(tilt - holder_tilt) > kHolderStartTiltRad) {
-    return false;
-  }
-  // Without a reading yet the tilt alone decides, as a holder watch without the
-  // balancer does (HolderWatchParams::need_position).
-  const Eigen::Vector3d seated_point = holder.tip - holder.orientation * station_.tip_offset;
-  return !st_.have_position ||
-         (corrected_reading(st_) - seated_point).norm() <= HolderWatchParams{}.radius_m;
+  return found_rest() && rest_was_in_holder(station_, st_.initial_rest.mean_force(), point);
 }
 
 bool KfPf::draw_about_motion_fit(const AttitudeFromMotionResult& fit) {
