@@ -95,9 +95,7 @@ MotorSignature profile(MotorProfile p, double rms) {
 struct Case {
   MotorProfile profile;
   double rms;
-  /// The shortest rundown it detects: 0.3 s, except broadband and pulse vibration at the
-  /// least amplitude (1 m/s² RMS), whose 0.3 s rundowns (0.1 s of them at full amplitude
-  /// inside the motor's 0.1 s ramps) it misses: 0.6 s there (a limit, reported).
+  /// The shortest rundown it is asked to detect (0.3 s: the range starts there).
   double shortest = 0.3;
   /// Electric only: the broadband share of the RMS (0 all tonal, 1 all broadband); below
   /// zero the simulator's default mix.
@@ -162,8 +160,8 @@ std::string case_name(const ::testing::TestParamInfo<Case>& info) {
 INSTANTIATE_TEST_SUITE_P(
     Sim, RundownProfiles,
     ::testing::Values(Case{MotorProfile::Electric, 1.0}, Case{MotorProfile::Electric, 15.0},
-                      Case{MotorProfile::Pneumatic, 1.0, 0.6}, Case{MotorProfile::Pneumatic, 15.0},
-                      Case{MotorProfile::Pulse, 1.0, 0.6}, Case{MotorProfile::Pulse, 15.0},
+                      Case{MotorProfile::Pneumatic, 1.0}, Case{MotorProfile::Pneumatic, 15.0},
+                      Case{MotorProfile::Pulse, 1.0}, Case{MotorProfile::Pulse, 15.0},
                       Case{MotorProfile::Thesis, 22.0},
                       // The spectrum's two ends at the amplitudes' two ends.
                       Case{MotorProfile::Electric, 1.0, 0.3, 0.0},
@@ -171,6 +169,30 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{MotorProfile::Electric, 1.0, 0.3, 1.0},
                       Case{MotorProfile::Electric, 15.0, 0.3, 1.0}),
     case_name);
+
+// The corner of the range: 0.3 s rundowns at 1 m/s² RMS, of which only 0.1 s is at full
+// amplitude between the motor's 0.1 s ramps. A pulse tool's impulses at 18 Hz then leave
+// the detector three to five, two samples above its limit each: the evidence suffices at
+// the last impulses, and the onset comes as the tool rests on the bolt after the
+// rundown. Three impulses (six samples) are as much as two knocks ring, and are not
+// taken: on 100 seeds 96 of the pulse tool's are found (4 with three impulses), all of
+// the pneumatic tool's.
+TEST(RundownShortest, ZeroPointThreeSecondsAtOneMetrePerSecondSquared) {
+  for (MotorProfile p : {MotorProfile::Pneumatic, MotorProfile::Pulse}) {
+    int found = 0;
+    const int seeds = 50;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      Bench bench(profile(p, 1.0), static_cast<std::uint64_t>(seed));
+      bench.still(1.5);
+      bench.still(0.3, MotorActivity::Rundown);
+      bench.still(0.3); // the result, then away
+      bench.moving(1.0);
+      EXPECT_LE(bench.onsets(), 1) << motor_profile_name(p) << " seed " << seed;
+      found += bench.onsets() == 1 ? 1 : 0;
+    }
+    EXPECT_GE(found, p == MotorProfile::Pulse ? seeds - 3 : seeds) << motor_profile_name(p);
+  }
+}
 
 TEST(RundownTones, AliasedToneNearTheSampleRateStillCounts) {
   // A motor tone at 2.2× the sample rate aliases to 20 Hz, one at 201.5 Hz to 1.5 Hz: the
@@ -218,6 +240,27 @@ TEST(RundownKnocks, AKnockOnAResistingToolIsNoRundown) {
     onsets += detector.onset() ? 1 : 0;
   }
   EXPECT_EQ(onsets, 0);
+}
+
+TEST(RundownKnocks, TwoKnocksInQuickSuccessionAreNoRundown) {
+  // Two knocks 0.05..0.25 s apart, each ringing for 30 ms: together they give the
+  // evidence, but no more vibration than two knocks ring.
+  for (int gap = 5; gap <= 25; gap += 5) {
+    fusion::RundownDetector detector;
+    const Eigen::Vector3d g(0.0, 0.0, kGravity);
+    int onsets = 0;
+    for (int k = 0; k < 300; ++k) {
+      const TimeNs t = from_seconds(k * kPeriod);
+      detector.update_position(t, Eigen::Vector3d(0.1, -0.3, 0.2));
+      const int first = k - 100;
+      const int second = k - 100 - gap;
+      const auto ring = [](int i) { return i >= 0 && i < 3 ? 40.0 * std::pow(-0.5, i) : 0.0; };
+      const double a = ring(first) + ring(second);
+      detector.update(t, g + Eigen::Vector3d(a, 0.3 * a, 0.0), Eigen::Vector3d::Zero());
+      onsets += detector.onset() ? 1 : 0;
+    }
+    EXPECT_EQ(onsets, 0) << "knocks " << gap * 10 << " ms apart";
+  }
 }
 
 } // namespace

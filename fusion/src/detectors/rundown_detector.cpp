@@ -95,19 +95,29 @@ bool RundownDetector::update(TimeNs t, const Eigen::Vector3d& force, const Eigen
     vibrating_next_ = (vibrating_next_ + 1) % kRing;
     vibrating_count_ = std::min(vibrating_count_ + 1, kRing);
     last_vibrating_ = t;
+    if (candidate_) {
+      candidate_vibrating_s_ += dt;
+    }
   }
   if (!active_) {
     if (!candidate_ && vibrating && still_ && !turning &&
         active_time(t) >= params_.onset_active_s) {
       candidate_ = true;
       candidate_t_ = t;
+      candidate_vibrating_s_ = active_time(t);
       candidate_point_ = last_reading_;
     }
     if (candidate_ && seconds(t - last_vibrating_) > params_.bridge_s) {
       candidate_ = false; // the vibration stopped before it was confirmed
     }
-    if (candidate_ && vibrating && still_ && !turning &&
-        seconds(t - candidate_t_) >= params_.confirm_s) {
+    // Confirmed: the tool stayed put for confirm_s, and it vibrated for longer than two
+    // knocks ring (the evidence's and the confirmation's samples; half a sample's margin,
+    // as the sums are of sample spacings), so that two knocks are no rundown. It need not
+    // vibrate at this very sample: a 0.3 s rundown of a pulse tool at 1 m/s² RMS has
+    // its evidence only at its last impulses, and a rundown that ended while it was
+    // confirmed, the tool still on the bolt, is a rundown all the same.
+    if (candidate_ && still_ && !turning && seconds(t - candidate_t_) >= params_.confirm_s &&
+        candidate_vibrating_s_ > 2.0 * params_.knock_ring_s + 0.5 * dt) {
       candidate_ = false;
       active_ = true;
       onset_ = true;

@@ -51,8 +51,13 @@ struct RundownDetectorParams {
   /// Vibrating-and-still time in the window for an onset, s: a knock rings 10–30 ms.
   double onset_active_s = 0.05;
   /// The evidence is confirmed over this long, s: the rundown's onset comes this much
-  /// after the evidence sufficed (0.3 s rundowns: evidence ~0.08 s + this < 0.3 s).
+  /// after the evidence sufficed (0.3 s rundowns: evidence ~0.08 s + this < 0.3 s; at
+  /// 1 m/s² with a pulse tool the evidence comes late and the onset just after the end).
   double confirm_s = 0.12;
+  /// The longest a knock on the case rings, s (10–30 ms, BROAD's tapping trials): a
+  /// rundown's vibrating samples, evidence and confirmation together, last longer than
+  /// two knocks ring.
+  double knock_ring_s = 0.03;
   /// ...during which the balancer stays within this of where the evidence sufficed, m.
   double confirm_travel_m = 0.003;
   /// A rundown goes on through a pause up to this long, s (pulse tools, stick-slip: 0.3).
@@ -125,6 +130,7 @@ private:
   bool have_start_point_ = false;
   bool candidate_ = false; ///< the evidence sufficed, being confirmed
   TimeNs candidate_t_ = 0;
+  double candidate_vibrating_s_ = 0.0; ///< vibrating time of its evidence and since
   Eigen::Vector3d candidate_point_{0, 0, 0};
   int episodes_ = 0;
 };
