@@ -56,9 +56,10 @@ TEST(ErrorStateRefiner, KnockOnARestingToolLeavesTheHeadingAndRaisesTheMeasuredN
 
 /// Heading error (deg) after 1.5 s of a motor running on a tool the balancer sees still:
 /// a tone that the 100 Hz samples alias to 4.5 Hz, 10 m/s² across the spindle.
-double heading_after_aliased_tone(double slow_force_tau_s) {
+double heading_after_aliased_tone(double slow_force_tau_s, double innovation_time_s) {
   RefinerParams params;
   params.slow_force_tau_s = slow_force_tau_s;
+  params.innovation_time_s = innovation_time_s;
   const ErrorStateRefiner refiner(params);
   RefinerState s;
   const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ()));
@@ -83,10 +84,20 @@ TEST(ErrorStateRefiner, AMotorToneAliasedToAFewHertzCountsAsNoiseWithTheSlowForc
   // Sample to sample the 4.5 Hz alias changes by a quarter of its amplitude only, so the
   // samples' own consistency takes it for motion and the heading turns to explain why
   // the balancer does not move; the variance about the force's 0.1 s low-pass sees it.
-  const double white_only = heading_after_aliased_tone(0.0);
-  const double with_slow = heading_after_aliased_tone(0.1);
+  const double white_only = heading_after_aliased_tone(0.0, 0.0);
+  const double with_slow = heading_after_aliased_tone(0.1, 0.0);
   EXPECT_GT(white_only, 1.5); // the turn the option is for (3.1° when written)
   EXPECT_LT(with_slow, 0.5 * white_only) << white_only << "° against " << with_slow << "°";
+}
+
+TEST(ErrorStateRefiner, InnovationsLargerThanPredictedDoNotTurnTheHeading) {
+  // The same tone with the default parameters: the balancer's innovations are several
+  // times what the filter predicts, and the attitude is corrected against their observed
+  // size, so the heading stays where it was (without it: 3.1°).
+  const double off = heading_after_aliased_tone(0.0, 0.0);
+  const double adaptive = heading_after_aliased_tone(0.0, RefinerParams{}.innovation_time_s);
+  EXPECT_GT(off, 1.5);
+  EXPECT_LT(adaptive, 0.5) << "against " << off << "° without";
 }
 
 TEST(ErrorStateRefiner, TheCloudFarOffIsBeyondTheFallbackGate) {

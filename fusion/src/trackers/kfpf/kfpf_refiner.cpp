@@ -124,6 +124,7 @@ void ErrorStateRefiner::predict(RefinerState& s, const Eigen::Vector3d& raw_rate
   s.pending_qv += qv * dt;
   s.pending_qa += at_rest ? 0.0 : qa * dt;
   s.pending_dt += dt;
+  s.since_position_s += dt;
   if (at_rest) {
     s.pending_rate += raw_rate;
     ++s.pending_rest;
@@ -199,9 +200,31 @@ void ErrorStateRefiner::update_position(RefinerState& s, const Eigen::Vector3d& 
   const double r = params_.position_noise_m * params_.position_noise_m;
   const Eigen::Matrix3d sm = p.block<3, 3>(kP, kP) + r * Eigen::Matrix3d::Identity();
   const Eigen::Matrix<double, 15, 3> pht = p.middleCols<3>(kP);
-  const Eigen::Matrix<double, 15, 3> k = pht * sm.inverse();
-  correct(s, k * (z - s.p));
-  p.noalias() -= k * pht.transpose();
+  const Eigen::Matrix3d sm_inv = sm.inverse();
+  Eigen::Matrix<double, 15, 3> k = pht * sm_inv;
+  const Eigen::Vector3d e = z - s.p;
+  // The innovations' observed size against the predicted S (RefinerParams::
+  // innovation_time_s): their normalised square per axis, averaged.
+  if (params_.innovation_time_s > 0.0 && s.since_position_s > 0.0) {
+    const double alpha = std::min(1.0, s.since_position_s / params_.innovation_time_s);
+    s.innovation_ratio += alpha * (e.dot(sm_inv * e) / 3.0 - s.innovation_ratio);
+  }
+  s.since_position_s = 0.0;
+  const double excess = params_.innovation_time_s > 0.0 ? s.innovation_ratio : 1.0;
+  if (excess <= 1.0) {
+    correct(s, k * e);
+    p.noalias() -= k * pht.transpose();
+  } else {
+    // The attitude is corrected against the observed innovation covariance, excess·S.
+    k.middleRows<3>(kTheta) /= excess;
+    correct(s, k * e);
+    // Joseph form, as the gain is no longer the optimal one:
+    // P ← (I − KH) P (I − KH)ᵀ + K R Kᵀ.
+    const Eigen::Matrix<double, 15, 15> a = p - k * pht.transpose();
+    p = a;
+    p.noalias() -= a.middleCols<3>(kP) * k.transpose();
+    p.noalias() += r * k * k.transpose();
+  }
   p = 0.5 * (p + p.transpose()).eval();
 }
 

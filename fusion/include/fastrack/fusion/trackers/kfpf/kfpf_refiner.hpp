@@ -47,6 +47,17 @@ struct RefinerParams {
   /// motion is taken as noise, whatever its spectrum. 0: off (the default; measured in
   /// issue 11's report: tilted faces' worst tip 16.4 → 9.8 mm at 0.1 s, BROAD 26 0.83° → 0.92°).
   double slow_force_tau_s = 0.0;
+  /// The balancer's innovations against the covariance the filter predicts for them:
+  /// their normalised square per axis, averaged over this time constant (s). Where they
+  /// are larger than predicted (a ratio above 1), the model is not what the samples
+  /// show, and the attitude's part of the position update uses the observed innovation
+  /// covariance, that ratio times the predicted one (innovation-based adaptive estimation,
+  /// Mehra, IEEE TAC 15(2), 1970; Mohamed & Schwarz, J. Geodesy 73, 1999), while position
+  /// and velocity follow the balancer as before. The case it is for: a motor's tones
+  /// aliased to a few hertz, integrated as a 10 mm motion the balancer does not show; the
+  /// cross-covariance built from that force turned the heading 5° in a 1.5 s free-run
+  /// (tilted faces, electric seed 180). 0: off.
+  double innovation_time_s = 0.1;
   /// The covariance is propagated once per this (s): the error dynamics change over
   /// seconds, and per sample it would double the tracker's cost.
   double covariance_period_s = 0.02;
@@ -92,6 +103,8 @@ struct RefinerState {
   Eigen::Vector3d slow_force{0, 0, 0}; ///< the force's low-pass (slow_force_tau_s)
   double slow_variance = 0.0;          ///< m²/s⁴ per axis, of the force about it
   double rate_variance = 0.0;          ///< rad²/s² per axis
+  double innovation_ratio = 1.0;       ///< observed / predicted innovation size (innovation_time_s)
+  double since_position_s = 0.0;       ///< time since the last balancer position, s
   int seeds = 0;                       ///< times seeded (diagnostics, tests)
   int fallbacks = 0;                   ///< times seeded again because the cloud disagreed
 };
