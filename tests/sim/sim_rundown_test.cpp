@@ -175,7 +175,7 @@ INSTANTIATE_TEST_SUITE_P(
 // the detector three to five, two samples above its limit each: the evidence suffices at
 // the last impulses, and the onset comes as the tool rests on the bolt after the
 // rundown. Three impulses (six samples) are as much as two knocks ring, and are not
-// taken: on 100 seeds 96 of the pulse tool's are found (4 with three impulses), all of
+// taken: on 100 seeds 97 of the pulse tool's are found (3 with three impulses), all of
 // the pneumatic tool's.
 TEST(RundownShortest, ZeroPointThreeSecondsAtOneMetrePerSecondSquared) {
   for (MotorProfile p : {MotorProfile::Pneumatic, MotorProfile::Pulse}) {
