@@ -4,12 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 namespace fastrack::fusion {
 
 namespace {
-double itime(const RefinerParams& p) { return std::getenv("KT") ? std::atof(std::getenv("KT")) : p.innovation_time_s; }
 using Vec15 = Eigen::Matrix<double, 15, 1>;
 constexpr int kP = 0;
 constexpr int kV = 3;
@@ -207,12 +205,12 @@ void ErrorStateRefiner::update_position(RefinerState& s, const Eigen::Vector3d& 
   const Eigen::Vector3d e = z - s.p;
   // The innovations' observed size against the predicted S (RefinerParams::
   // innovation_time_s): their normalised square per axis, averaged.
-  if (itime(params_) > 0.0 && s.since_position_s > 0.0) {
-    const double alpha = std::min(1.0, s.since_position_s / itime(params_));
+  if (params_.innovation_time_s > 0.0 && s.since_position_s > 0.0) {
+    const double alpha = std::min(1.0, s.since_position_s / params_.innovation_time_s);
     s.innovation_ratio += alpha * (e.dot(sm_inv * e) / 3.0 - s.innovation_ratio);
   }
   s.since_position_s = 0.0;
-  const double excess = itime(params_) > 0.0 ? s.innovation_ratio : 1.0;
+  const double excess = params_.innovation_time_s > 0.0 ? s.innovation_ratio : 1.0;
   if (excess <= 1.0) {
     correct(s, k * e);
     p.noalias() -= k * pht.transpose();
