@@ -24,8 +24,11 @@
 // A hand that starts to move shows its acceleration at once but its travel only as
 // ½at², so the evidence is confirmed: once `onset_active_s` of vibrating-and-still
 // samples fell in the last `evidence_window_s`, the rundown starts if the tool then
-// stays within `confirm_travel_m` of that point for `confirm_s` while it vibrates on
-// (0.5 m/s² of hand acceleration moves it 7 mm in 0.17 s). It goes on through pauses (pulse tools,
+// stays within `confirm_travel_m` of that point for `confirm_s` (0.5 m/s² of hand
+// acceleration moves it 7 mm in 0.17 s) and its vibrating samples, evidence and
+// confirmation together, last longer than two knocks ring (`knock_ring_s`); the last
+// of them may come before the confirmation ends, as in a short rundown at the least
+// amplitude, which is over before it is confirmed. It goes on through pauses (pulse tools,
 // stick-slip) and ends after `bridge_s` without one, or when the tool leaves the point where it
 // started (`leave_travel_m`). No allocation; no clock.
 #pragma once
