@@ -208,6 +208,43 @@ TEST(KfPfBolts, ACloudStillSpreadInHeadingKeepsTheBoltBetweenTwoOfItsParticles) 
   }
 }
 
+TEST(KfPfBolts, TheBoltIsChosenAtTheBalancersPointNotWhereTheVibrationSwungTheParticles) {
+  // The tool held still on B1 while the rundown's onset was being confirmed: the
+  // particles integrated ~0.2 s of a pneumatic tool's vibration and their positions
+  // swung 90 mm down and 45 mm aside, their orientations still right (tilted faces,
+  // pneumatic seed 157 without tool.log: every particle 96 mm from C2 and farther from T3,
+  // the tool on T3, and C2 was taken). The balancer reads where the tool is.
+  const Eigen::Vector3d p(0.0, 0.0, 0.8);
+  StationModel station;
+  station.tip_offset = kTip;
+  station.position_max_error = 0.007;
+  // B2 as far from the point as the tip (the gate keeps it), 26 mm from the swung tips.
+  const Eigen::Vector3d swung_tip(0.12, 0.0, 0.71);
+  const Eigen::Vector3d b2 = p + kTip.norm() * (Eigen::Vector3d(0.12, -0.02, -0.09)).normalized();
+  for (const auto& [id, where] :
+       {std::pair{"B1", Eigen::Vector3d(p + kTip)}, std::pair{"B2", b2}}) {
+    BoltModel b;
+    b.id = id;
+    b.position = where;
+    b.axis = {0, 0, 1};
+    station.bolts.push_back(b);
+  }
+  ASSERT_LT((swung_tip - b2).norm(), 0.03);
+  const KfPfParams params = kfpf_params_for(20);
+  KfPfState st = heading_grid(20, p, 0.0);
+  for (std::size_t i = 0; i < st.particles.size(); ++i) {
+    st.particles.set_orientation(i, yaw(0.0)); // the cloud knows its orientation
+    st.particles.p[0][i] = p.x() - 0.045;
+    st.particles.p[2][i] = p.z() - 0.09;
+  }
+  st.orientation_known = true;
+  std::vector<BoltEvent> events;
+  identify_fastened_bolt(st, station, params, from_seconds(1.0), events);
+  ASSERT_EQ(events.size(), 1U);
+  EXPECT_FALSE(events[0].provisional);
+  EXPECT_EQ(events[0].bolt, 0);
+}
+
 TEST(KfPfBolts, OneCandidateFixesTheHeading) {
   const TwoBoltTask task;
   // B2 far round the circle: outside every particle's PEP limit, and not the nearest.

@@ -140,8 +140,13 @@ void identify_fastened_bolt(KfPfState& st, const StationModel& station, const Kf
   const std::size_t n = ps.size();
   // (6-18) each particle's tip error to every candidate; its bolt is the nearest.
   std::vector<ParticleChoice> choice(n);
+  // Each particle's tip from the balancer's corrected reading and the particle's
+  // orientation: the tool is held still on the bolt, and what the particles' own
+  // positions integrated of the rundown's vibration before its onset was confirmed
+  // (evidence and confirmation, ~0.2 s of up to 15 m/s² RMS) is no motion.
+  const Eigen::Vector3d point = corrected_reading(st);
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d tip = particle_tip(ps, i, station.tip_offset);
+    const Eigen::Vector3d tip = point + ps.orientation(i) * station.tip_offset;
     double best = std::numeric_limits<double>::infinity();
     for (BoltIndex c : st.candidates) {
       const double d = (tip - station.bolts[static_cast<std::size_t>(c)].position).norm();
