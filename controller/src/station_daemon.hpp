@@ -16,6 +16,7 @@
 
 #include <fastrack/balancer/balancer_node.hpp>
 #include <fastrack/config/station.hpp>
+#include <fastrack/config/station_model.hpp>
 #include <fastrack/fusion/tracker.hpp>
 #include <fastrack/gx2/gx2_driver.hpp>
 #include <fastrack/hmi/cycle_board.hpp>
@@ -135,6 +136,8 @@ private:
   std::string next_part_id_; ///< given before a cycle starts
   std::string command_who_;  ///< the supervisor behind the command being handled
   std::optional<teach::BoltTeacher> teacher_; ///< teach-in from the page, while active
+  /// [calibration]: the tracker applies it itself (make_tracker); the teacher's force too.
+  fusion::ImuCorrection imu_correction_ = config::to_imu_correction(station_);
   std::vector<std::string> teach_ids_;
   std::vector<teach::NamedBolt> taught_;
   std::string teach_reteach_; ///< the bolt being re-taught, empty: the next of teach_ids_

@@ -165,8 +165,8 @@ void StationDaemon::teach_sample(const ImuSample& sample) {
   // (with its offset from a rest in the holder; teach/bolt_teacher.hpp).
   const auto& m = station_.imu.mounting;
   const Eigen::Quaterniond imu_to_tool(m[0], m[1], m[2], m[3]);
-  const auto taught =
-      teacher_->update(tracker_->state(), imu_to_tool.normalized() * to_eigen(sample.accel));
+  const auto taught = teacher_->update(
+      tracker_->state(), imu_to_tool.normalized() * imu_correction_.accel(to_eigen(sample.accel)));
   if (!taught) {
     return;
   }

@@ -46,5 +46,32 @@ TEST(ConfigStationModel, MountingQuaternionIsScalarFirst) {
           .holder.has_value());
 }
 
+// [calibration] reaches the estimators: every tracker from make_tracker sees the samples
+// through the model's correction (fusion/calibration/imu_correction.hpp).
+TEST(ConfigStationModel, CalibrationBecomesTheSamplesCorrection) {
+  Station station = parse_station(kBaseStation, "base.toml");
+  EXPECT_TRUE(to_station_model(station).imu_correction.is_identity());
+  station.calibration.accel_gain = {1.02, 0.99, 1.01};
+  station.calibration.accel_bias = {0.1, -0.2, 0.05};
+  station.calibration.accel_misalignment = {1, 0.01, 0, 0, 1, -0.02, 0, 0, 1};
+  station.calibration.gyro_gain = {1.003, 0.998, 1.004};
+  station.calibration.gyro_bias = {0.001, -0.002, 0.003};
+  const fusion::ImuCorrection c = to_station_model(station).imu_correction;
+  EXPECT_FALSE(c.is_identity());
+  EXPECT_DOUBLE_EQ(c.accel_misalignment(0, 1), 0.01); // row-major
+  EXPECT_DOUBLE_EQ(c.accel_misalignment(1, 2), -0.02);
+  EXPECT_NEAR(c.gyro_range, station.imu.gyro_range_dps * 3.14159265358979323846 / 180.0, 1e-12);
+  // A = T·((S − B)/G), ω = (ω_meas − GB)/GG.
+  const Eigen::Vector3d s(0.5, -9.6, 1.0);
+  const Eigen::Vector3d scaled((0.5 - 0.1) / 1.02, (-9.6 + 0.2) / 0.99, (1.0 - 0.05) / 1.01);
+  const Eigen::Vector3d a(scaled.x() + 0.01 * scaled.y(), scaled.y() - 0.02 * scaled.z(),
+                          scaled.z());
+  EXPECT_LT((c.accel(s) - a).norm(), 1e-12);
+  EXPECT_LT((c.gyro(Eigen::Vector3d(0.1, 0.2, 0.3)) -
+             Eigen::Vector3d(0.099 / 1.003, 0.202 / 0.998, 0.297 / 1.004))
+                .norm(),
+            1e-12);
+}
+
 } // namespace
 } // namespace fastrack::config::test

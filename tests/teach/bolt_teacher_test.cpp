@@ -168,6 +168,106 @@ TEST(BoltTeacher, TakesTheHoldsTiltFromTheAccelerometerWithTheHoldersOffset) {
   EXPECT_GT((old->position - bolt).norm(), 0.8e-3);
 }
 
+// The tracker's heading 1° off after the holder (what the gyro's scale error leaves
+// over a few turns), the balancer right: the move between two bolts measures the error
+// and the second hold is turned onto the balancer's heading. The first bolt, reached
+// from the holder, is not measured (bolt_teacher.hpp).
+struct HeadingSession {
+  double g = 9.8036;
+  Eigen::Vector3d holder_tip{0.25, -0.30, 0.10};
+  Eigen::Vector3d lever{0.160, 0.0, -0.040}; // tracked point -> tip, tool frame
+  Eigen::Quaterniond truth{Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())};
+  Eigen::Quaterniond tracked{Eigen::AngleAxisd(-1.0 * kDegToRad, Eigen::Vector3d::UnitZ()) * truth};
+  Track track;
+  bool balancer = true; ///< the balancer's readings reach the teacher
+
+  Eigen::Vector3d force(const Eigen::Quaterniond& q, const Eigen::Vector3d& acceleration) const {
+    return q.conjugate() * (acceleration + Eigen::Vector3d(0, 0, g));
+  }
+  void seat(BoltTeacher& teacher) {
+    const Eigen::Quaterniond holder(Eigen::AngleAxisd(30.0 * kDegToRad, Eigen::Vector3d::UnitY()));
+    for (int i = 0; i < 150; ++i) {
+      TrackState s = track.at(holder_tip);
+      s.in_holder = true;
+      s.stationary = true;
+      s.orientation = to_quat(holder);
+      if (balancer) {
+        teacher.balancer(holder_tip - holder * lever, s.t);
+      }
+      teacher.update(s, force(holder, Eigen::Vector3d::Zero()));
+    }
+  }
+  /// The tip moves from `from` to `to` over 2 s (minimum jerk, rest to rest) and holds
+  /// there; the tracked point is right, the orientation the tracker's.
+  std::optional<TaughtBolt> visit(BoltTeacher& teacher, const Eigen::Vector3d& from,
+                                  const Eigen::Vector3d& to) {
+    const double duration = 2.0;
+    for (int i = 0; i < 400; ++i) {
+      const double t = 0.01 * i;
+      const double x = std::min(t / duration, 1.0);
+      const double shape = x * x * x * (10.0 - 15.0 * x + 6.0 * x * x);
+      const double accel =
+          t < duration ? x * (60.0 - 180.0 * x + 120.0 * x * x) / (duration * duration) : 0.0;
+      const Eigen::Vector3d tip = from + shape * (to - from);
+      const Eigen::Vector3d point = tip - truth * lever;
+      TrackState s;
+      s.t = (track.t += kStep);
+      s.valid = true;
+      s.stationary = t >= duration;
+      s.orientation = to_quat(tracked);
+      s.position = point;
+      s.tip = point + tracked * lever;
+      s.tool_axis = tracked * Eigen::Vector3d::UnitZ();
+      if (balancer) {
+        teacher.balancer(point, s.t);
+      }
+      if (auto got = teacher.update(s, force(truth, accel * (to - from)))) {
+        return got;
+      }
+    }
+    return std::nullopt;
+  }
+};
+
+TEST(BoltTeacher, TurnsTheHoldOntoTheBalancersHeadingMeasuredOverTheMoveBetweenBolts) {
+  HeadingSession session;
+  TeachParams params;
+  params.gravity = session.g;
+  // A move measuring to 0.01°, so that this one move decides (the defaults combine several).
+  params.move_heading_sigma_deg = 0.01;
+  BoltTeacher teacher(params, session.holder_tip);
+  session.seat(teacher);
+  const Eigen::Vector3d a(-0.40, -0.34, 0.0);
+  const Eigen::Vector3d b(-0.05, -0.50, 0.0);
+  const auto first = session.visit(teacher, session.holder_tip, a);
+  ASSERT_TRUE(first);
+  EXPECT_FALSE(first->heading_from_balancer);      // from the holder: not measured
+  EXPECT_GT((first->position - a).norm(), 2.5e-3); // 1° at 0.16 m
+  const auto second = session.visit(teacher, a, b);
+  ASSERT_TRUE(second);
+  EXPECT_TRUE(second->heading_from_balancer);
+  EXPECT_NEAR(second->heading_correction_deg, 1.0, 0.02);
+  // What is left is the still window's own: it opens while the tip settles its last 2 mm.
+  EXPECT_LT((second->position - b).norm(), 1.2e-3);
+}
+
+TEST(BoltTeacher, WithoutBalancerReadingsTheTrackersHeadingStands) {
+  HeadingSession session;
+  session.balancer = false;
+  TeachParams params;
+  params.gravity = session.g;
+  params.move_heading_sigma_deg = 0.01;
+  BoltTeacher teacher(params, session.holder_tip);
+  session.seat(teacher);
+  const Eigen::Vector3d a(-0.40, -0.34, 0.0);
+  const Eigen::Vector3d b(-0.05, -0.50, 0.0);
+  ASSERT_TRUE(session.visit(teacher, session.holder_tip, a));
+  const auto second = session.visit(teacher, a, b);
+  ASSERT_TRUE(second);
+  EXPECT_FALSE(second->heading_from_balancer);
+  EXPECT_GT((second->position - b).norm(), 2.5e-3);
+}
+
 TEST(TaughtStation, BoltsAndSequenceInTeachOrderKeepingTorqueAndPset) {
   config::Station st;
   st.name = "s";

@@ -1,7 +1,7 @@
 // Teach-in acceptance (issue 14): a simulated session in which the person visits every
 // bolt of the twelve-bolt station (tools/scenarios/twelve_bolt_teach.toml) goes through
 // `fastrack teach --session`; the station file it writes has every bolt within 3 mm of
-// the station's own position (seeds 1-4; seed 5 is not within 3 mm: see below) and 2° of
+// the station's own position (seeds 1-5) and 2° of
 // its axis, [[bolt]] and [sequence] in teach order, and loads. Re-teaching one bolt
 // changes only that bolt.
 #include <fastrack/config/station.hpp>
@@ -108,8 +108,9 @@ Taught teach_seed(const testsupport::TempDir& dir, int seed, double bound_mm) {
 }
 
 // Issue 14: taught positions within 3 mm of the station's own, axes within 2°. Seeds 1-4:
-// worst 2.5, 1.3, 1.8, 2.2 mm and at most 0.25° (tilt from the accelerometer at each hold,
-// with the offset measured in the holder; bolt_teacher.hpp).
+// worst 2.4, 1.2, 1.7, 1.8 mm and at most 0.25° (tilt from the accelerometer at each hold,
+// with the offset measured in the holder; heading from the balancer over the moves
+// between bolts; bolt_teacher.hpp).
 TEST(TeachSession, TwelveBoltsWithinThreeMillimetresAndTwoDegrees) {
   testsupport::TempDir dir("fastrack-teach");
   for (const int seed : {1, 2, 3, 4}) {
@@ -117,14 +118,13 @@ TEST(TeachSession, TwelveBoltsWithinThreeMillimetresAndTwoDegrees) {
   }
 }
 
-// Seed 5 does NOT meet the 3 mm: its worst bolt is 4.0 mm off (B7). The tracker's heading
-// drifts there by up to 1.3° over the session (the same drift as integrating the gyro
-// alone from the holder with its bias re-measured at every hold: the gyro's scale error
-// over the turns, not its bias). Asserted is what holds, 4.5 mm; 1 of 20 seeds (1-20,
-// tools/acceptance/teach-seeds) is above 3 mm.
-TEST(TeachSession, SeedFiveWithinFourAndAHalfMillimetresNotThree) {
+// Seed 5 was 4.0 mm off at B7 with the tracker's heading alone: it drifts there by 1.3°
+// after the holder (the gyro's scale error over the turns, its bias walk). With the
+// heading from the balancer over the moves it is 2.1 mm (tools/acceptance/teach-seeds:
+// seeds 1-100 all within 3 mm, worst 2.9 mm).
+TEST(TeachSession, SeedFiveWithinThreeMillimetresWithTheBalancersHeading) {
   testsupport::TempDir dir("fastrack-teach5");
-  teach_seed(dir, 5, 4.5);
+  teach_seed(dir, 5, 3.0);
 }
 
 // Re-teach B1 (the first bolt visited) in the taught file: only B1 moves.

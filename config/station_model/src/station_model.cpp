@@ -16,6 +16,22 @@ Eigen::Quaterniond quaternion(const Quat& q) {
 
 } // namespace
 
+fusion::ImuCorrection to_imu_correction(const Station& station) {
+  const CalibrationConfig& c = station.calibration;
+  fusion::ImuCorrection out;
+  out.accel_gain = vector(c.accel_gain);
+  out.accel_bias = vector(c.accel_bias);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      out.accel_misalignment(i, j) = c.accel_misalignment[static_cast<std::size_t>(3 * i + j)];
+    }
+  }
+  out.gyro_gain = vector(c.gyro_gain);
+  out.gyro_bias = vector(c.gyro_bias);
+  out.gyro_range = station.imu.gyro_range_dps * std::numbers::pi / 180.0;
+  return out;
+}
+
 fusion::StationModel to_station_model(const Station& station) {
   fusion::StationModel model;
   model.gravity = station.gravity;
@@ -24,6 +40,7 @@ fusion::StationModel to_station_model(const Station& station) {
   model.lever_arm = vector(station.imu.lever_arm);
   model.imu_rate_hz = station.imu.rate_hz;
   model.gyro_range = station.imu.gyro_range_dps * std::numbers::pi / 180.0;
+  model.imu_correction = to_imu_correction(station);
   model.position_max_error = station.balancer.max_error;
   model.position_period_s = station.balancer.sync_period_ms / 1000.0;
   if (station.tool.holder) {

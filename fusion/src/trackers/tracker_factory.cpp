@@ -1,5 +1,7 @@
 // make_tracker (tracker.hpp): the trackers by name. fusion-A's two trackers are
 // linked in when their headers exist.
+#include "calibrated_tracker.hpp"
+
 #include <fastrack/fusion/tracker.hpp>
 #include <fastrack/fusion/trackers/kfpf/tracker_kfpf.hpp>
 #include <fastrack/fusion/trackers/tracker_ekf.hpp>
@@ -18,8 +20,10 @@
 
 namespace fastrack::fusion {
 
-std::unique_ptr<Tracker> make_tracker(std::string_view name, const StationModel& station,
-                                      const TrackerOptions& options) {
+namespace {
+
+std::unique_ptr<Tracker> make_uncalibrated(std::string_view name, const StationModel& station,
+                                           const TrackerOptions& options) {
   if (name == "kfpf") {
     if (options.particles < 1) {
       throw std::invalid_argument("kfpf: --particles must be at least 1, got " +
@@ -48,6 +52,17 @@ std::unique_ptr<Tracker> make_tracker(std::string_view name, const StationModel&
   }
   throw std::invalid_argument("unknown tracker '" + std::string(name) + "' (available: " + known +
                               ")");
+}
+
+} // namespace
+
+std::unique_ptr<Tracker> make_tracker(std::string_view name, const StationModel& station,
+                                      const TrackerOptions& options) {
+  auto tracker = make_uncalibrated(name, station, options);
+  if (station.imu_correction.is_identity()) {
+    return tracker; // an uncalibrated station: the samples as read, at no cost
+  }
+  return std::make_unique<CalibratedTracker>(std::move(tracker), station.imu_correction);
 }
 
 std::vector<std::string_view> tracker_names() {

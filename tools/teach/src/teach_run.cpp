@@ -29,7 +29,8 @@ TeachParams with_gravity(TeachParams p, const config::Station& station) {
 TeachRun::TeachRun(const config::Station& station, TeachRunParams params)
     : params_(std::move(params))
     , teacher_(with_gravity(params_.teach, station), holder_tip(station))
-    , imu_to_tool_(config::to_station_model(station).imu_to_tool) {
+    , imu_to_tool_(config::to_station_model(station).imu_to_tool)
+    , imu_correction_(config::to_imu_correction(station)) {
   if (!params_.pivot && params_.ids.empty()) {
     throw std::invalid_argument("teach: no bolt ids to teach");
   }
@@ -60,7 +61,8 @@ std::optional<NamedBolt> TeachRun::imu(const ImuSample& sample) {
   if (done()) {
     return std::nullopt;
   }
-  if (auto taught = teacher_.update(s, imu_to_tool_ * to_eigen(sample.accel))) {
+  if (auto taught =
+          teacher_.update(s, imu_to_tool_ * imu_correction_.accel(to_eigen(sample.accel)))) {
     taught_.push_back(NamedBolt{next_id(), *taught});
     return taught_.back();
   }
@@ -70,6 +72,7 @@ std::optional<NamedBolt> TeachRun::imu(const ImuSample& sample) {
 void TeachRun::position(const PositionSample& sample) {
   if (sample.valid) {
     tracker_->update_position(sample);
+    teacher_.balancer(to_eigen(sample.p), sample.t);
   }
 }
 
@@ -97,6 +100,14 @@ std::string describe(const NamedBolt& bolt, const config::Station* reference) {
     out += text;
   } else {
     out += "; tilt the tracker's (no rest in the holder yet)";
+  }
+  if (t.heading_from_balancer) {
+    std::snprintf(text, sizeof text,
+                  "; heading from the balancer (%.2f° ± %.2f° from the tracker's)",
+                  t.heading_correction_deg, t.heading_sigma_deg);
+    out += text;
+  } else {
+    out += "; heading the tracker's (the move to it did not measure it)";
   }
   const int i = reference != nullptr ? reference->bolt_index(bolt.id) : -1;
   if (i >= 0) {

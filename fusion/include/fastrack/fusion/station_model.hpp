@@ -3,6 +3,8 @@
 // config/station_model (fusion itself reads no files).
 #pragma once
 
+#include <fastrack/fusion/calibration/imu_correction.hpp>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -35,6 +37,8 @@ struct StationModel {
   /// (MicroStrain's data sheet also lists ±75 and ±1200 °/s parts). A reading at
   /// the range is clipped: the true rate is at least that (thesis Table 6-4).
   double gyro_range = 300.0 * 3.14159265358979323846 / 180.0;
+  /// [calibration]: every tracker from make_tracker sees the samples through it.
+  ImuCorrection imu_correction;
   double position_max_error = 0.007; ///< MPSE, m (balancer worst case)
   double position_period_s = 0.01;   ///< balancer SYNC period
   std::optional<HolderModel> holder;

@@ -11,5 +11,8 @@ namespace fastrack::config {
 /// `station` in fusion's types. Quaternions and axes are normalised (the
 /// loader has checked them to 1e-6); a cylinder tolerance gives its radius.
 fusion::StationModel to_station_model(const Station& station);
+/// The station's [calibration] as the correction every sample goes through (the
+/// model's imu_correction; the teachers take their specific force through it too).
+fusion::ImuCorrection to_imu_correction(const Station& station);
 
 } // namespace fastrack::config

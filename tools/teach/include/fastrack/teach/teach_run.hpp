@@ -48,6 +48,7 @@ private:
   std::unique_ptr<fusion::Tracker> tracker_;
   BoltTeacher teacher_;
   Eigen::Quaterniond imu_to_tool_;
+  fusion::ImuCorrection imu_correction_; ///< the tracker applies it too (make_tracker)
   std::vector<NamedBolt> taught_;
   std::vector<Eigen::Vector3d> pivot_points_;
   std::vector<Eigen::Quaterniond> pivot_orientations_;
