@@ -74,6 +74,25 @@ TEST(SpinSegment, TurnsAboutTheWireWithThePointStill) {
   EXPECT_NEAR(w_fixed.norm(), 1.875 * 3.0 * std::numbers::pi / 4.0, 1e-9);
 }
 
+TEST(PivotSegment, TurnsAboutTheCupWithTheTipStill) {
+  const Eigen::Vector3d cup(-0.40, -0.34, 0.0);
+  const Eigen::Vector3d lever(0.160, 0.0, -0.040); // tracked point -> tip, tool frame
+  const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
+  const double tilt = 25.0 * std::numbers::pi / 180.0;
+  const PivotSegment seg(cup, cup - q0 * lever, q0, Eigen::Vector3d::UnitX(), tilt, 4.0);
+  expect_consistent(seg);
+  double widest = 0.0;
+  for (int i = 0; i <= 400; ++i) {
+    const ToolMotion m = seg.at(0.01 * i);
+    EXPECT_LT((m.p + m.q * lever - cup).norm(), 1e-12); // the tip stays in the cup
+    widest = std::max(widest, m.q.angularDistance(q0));
+  }
+  EXPECT_NEAR(widest, tilt, 1e-4); // out to ±tilt
+  const ToolMotion end = seg.end();
+  EXPECT_LT(end.q.angularDistance(q0), 1e-12);
+  EXPECT_LT(end.v.norm() + end.w.norm(), 1e-12);
+}
+
 TEST(ShakeSegment, LowFrequencyLargeAccelerationFadedAtBothEnds) {
   ShakeShape shape;
   shape.phase = {0.4, 1.1, 2.0};

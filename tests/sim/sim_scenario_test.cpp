@@ -37,9 +37,9 @@ config::ConfigError plan_error_of(const std::string& text) {
 }
 
 TEST(Scenario, BundledFilesLoadAndNameTheirStations) {
-  for (const char* name :
-       {"thesis_testbed.toml", "twelve_bolt_unknown_orientation.toml", "operator_errors.toml",
-        "twelve_bolt_operator_errors.toml", "tilted_faces.toml", "vertical_face.toml"}) {
+  for (const char* name : {"thesis_testbed.toml", "twelve_bolt_unknown_orientation.toml",
+                           "operator_errors.toml", "twelve_bolt_operator_errors.toml",
+                           "tilted_faces.toml", "vertical_face.toml", "twelve_bolt_pivot.toml"}) {
     const Scenario sc = load_scenario(kSource / "tools/scenarios" / name);
     EXPECT_TRUE(std::filesystem::exists(sc.station)) << name << ": " << sc.station;
     EXPECT_EQ(sc.steps.empty(), sc.operator_errors.has_value()) << name;
@@ -108,6 +108,13 @@ TEST(Scenario, BadValuesNameLineAndKey) {
 
   const auto type = error_of("[operator]\nrundown_s = 2\n[[step]]\naction = \"idle\"\n");
   EXPECT_EQ(type.key(), "operator.rundown_s");
+
+  // A pivot needs the bolt its cup sits on, and a tilt the cup can hold.
+  EXPECT_EQ(error_of("[[step]]\naction = \"pivot\"\n").key(), "step[0].bolt");
+  const auto tilt = error_of("[[step]]\naction = \"pivot\"\nbolt = \"B1\"\ntilt = 60\n");
+  EXPECT_EQ(tilt.line(), 4);
+  EXPECT_EQ(tilt.key(), "step[0].tilt");
+  EXPECT_EQ(error_of("[[step]]\naction = \"idle\"\ntilt = 10\n").key(), "step[0].tilt");
 
   const auto syntax = error_of("[[step]]\naction = \n");
   EXPECT_EQ(syntax.line(), 2);

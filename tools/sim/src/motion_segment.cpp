@@ -134,6 +134,38 @@ ToolMotion SpinSegment::at(double tau) const {
   return m;
 }
 
+PivotSegment::PivotSegment(const Eigen::Vector3d& cup, const Eigen::Vector3d& p0,
+                           const Eigen::Quaterniond& q0, const Eigen::Vector3d& axis,
+                           double amplitude, double duration)
+    : MotionSegment(duration)
+    , cup_(cup)
+    , arm_(p0 - cup)
+    , q0_(q0.normalized())
+    , axis_(axis.normalized())
+    , amplitude_(amplitude) {}
+
+ToolMotion PivotSegment::at(double tau) const {
+  const Profile pr = min_jerk(clamp_tau(tau, duration()), duration());
+  const double k = 2.0 * std::numbers::pi;
+  const double phi = amplitude_ * std::sin(k * pr.s);
+  const double dphi = amplitude_ * k * std::cos(k * pr.s) * pr.ds;
+  const double ddphi =
+      amplitude_ * k * (std::cos(k * pr.s) * pr.dds - k * std::sin(k * pr.s) * pr.ds * pr.ds);
+  const Eigen::AngleAxisd turn(phi, axis_);
+  const Eigen::Vector3d r = turn * arm_; // the tracked point from the cup
+  ToolMotion m;
+  m.p = cup_ + r;
+  // A rotation about a fixed axis through the cup: ṙ = φ̇ u×r, r̈ = φ̈ u×r + φ̇² u×(u×r).
+  m.v = dphi * axis_.cross(r);
+  m.a = ddphi * axis_.cross(r) + dphi * dphi * axis_.cross(axis_.cross(r));
+  m.q = Eigen::Quaterniond(turn) * q0_;
+  // As SpinSegment: the fixed axis seen in the body, w ∥ Cᵀu.
+  const Eigen::Vector3d u_body = m.q.conjugate() * axis_;
+  m.w = dphi * u_body;
+  m.dw = ddphi * u_body;
+  return m;
+}
+
 ShakeSegment::ShakeSegment(const Eigen::Vector3d& p, const Eigen::Quaterniond& q,
                            const ShakeShape& shape, double duration)
     : MotionSegment(duration)

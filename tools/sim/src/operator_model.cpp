@@ -207,6 +207,9 @@ private:
     case StepAction::Home:
       home(s.duration.value_or(sc_.op.holder_end_s));
       break;
+    case StepAction::Pivot:
+      pivot(s, index);
+      break;
     }
   }
 
@@ -272,6 +275,29 @@ private:
     }
     planned.t_end = out_.trajectory.duration();
     out_.attempt_list.push_back(std::move(planned));
+    move_to(p_lift, q, jitter(0.7, 0.15) / sc_.op.speed);
+  }
+
+  /// Pivot calibration (`fastrack teach --pivot`): the tip set in a cup on the bolt, the
+  /// tool tilted ±tilt about the fixed x-axis, then the fixed y-axis, through the tip.
+  void pivot(const ScenarioStep& s, int index) {
+    const config::Bolt& b = bolt_of(s, index);
+    take_from_holder();
+    const Eigen::Vector3d cup = vec(b.position);
+    const Eigen::Quaterniond q = visit_orientation(b);
+    const Eigen::Vector3d p_cup = cup - q * tip_offset_;
+    const Eigen::Vector3d p_lift = p_cup + sc_.op.lift_m * vec(b.axis).normalized();
+    transit(p_lift, q);
+    move_to(p_cup, q, jitter(0.8, 0.15) / sc_.op.speed);
+    hold(jitter(sc_.op.settle_s, 0.2), label("stationary"));
+    const double each = 0.5 * s.duration.value_or(8.0);
+    const double tilt = s.tilt_deg * kRadPerDeg;
+    const Eigen::Vector3d axes[] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()};
+    for (const Eigen::Vector3d& axis : axes) {
+      out_.trajectory.append(std::make_unique<PivotSegment>(cup, cur_p_, cur_q_, axis, tilt, each),
+                             label("moving"));
+    }
+    hold(jitter(0.5, 0.2), label("stationary"));
     move_to(p_lift, q, jitter(0.7, 0.15) / sc_.op.speed);
   }
 

@@ -128,14 +128,14 @@ StepAction parse_action(TableReader& r, std::string_view key, const std::string&
       {"fasten", StepAction::Fasten}, {"attempt", StepAction::Attempt},
       {"idle", StepAction::Idle},     {"freerun", StepAction::FreeRun},
       {"shake", StepAction::Shake},   {"spin", StepAction::Spin},
-      {"home", StepAction::Home}};
+      {"home", StepAction::Home},     {"pivot", StepAction::Pivot}};
   for (const auto& [name, action] : names) {
     if (text == name) {
       return action;
     }
   }
-  r.fail(key,
-         "unknown action \"" + text + "\" (fasten, attempt, idle, freerun, shake, spin, home)");
+  r.fail(key, "unknown action \"" + text +
+                  "\" (fasten, attempt, idle, freerun, shake, spin, home, pivot)");
 }
 
 ScenarioStep parse_step(const toml::table& table, int index, const std::string& file) {
@@ -149,12 +149,13 @@ ScenarioStep parse_step(const toml::table& table, int index, const std::string& 
   r.get("action", action);
   step.action = parse_action(r, "action", action);
   r.get("bolt", step.bolt);
-  const bool needs_bolt = step.action == StepAction::Fasten || step.action == StepAction::Attempt;
+  const bool needs_bolt = step.action == StepAction::Fasten || step.action == StepAction::Attempt ||
+                          step.action == StepAction::Pivot;
   if (needs_bolt && step.bolt.empty()) {
     throw ConfigError(file, step.line, r.key_name("bolt"), "missing (" + action + " needs a bolt)");
   }
   if (!step.bolt.empty() && !needs_bolt && step.action != StepAction::FreeRun) {
-    r.fail("bolt", "only fasten, attempt and freerun steps take a bolt");
+    r.fail("bolt", "only fasten, attempt, pivot and freerun steps take a bolt");
   }
   std::string result = "ok";
   if (r.node("result")) {
@@ -187,6 +188,15 @@ ScenarioStep parse_step(const toml::table& table, int index, const std::string& 
       r.fail("turns", "only spin steps take turns");
     }
     r.get_positive("turns", step.turns);
+  }
+  if (r.node("tilt")) {
+    if (step.action != StepAction::Pivot) {
+      r.fail("tilt", "only pivot steps take a tilt");
+    }
+    r.get_positive("tilt", step.tilt_deg);
+    if (step.tilt_deg > 45.0) {
+      r.fail("tilt", "above 45° the socket leaves the cup");
+    }
   }
   if (r.node("amplitude") || r.node("frequency")) {
     if (step.action != StepAction::Shake) {
@@ -234,6 +244,8 @@ const char* action_name(StepAction action) {
     return "spin";
   case StepAction::Home:
     return "home";
+  case StepAction::Pivot:
+    return "pivot";
   }
   return "?";
 }

@@ -150,6 +150,9 @@ std::string format_scenario(const Scenario& sc) {
     if (s.action == StepAction::Spin) {
       w.key("turns", s.turns);
     }
+    if (s.action == StepAction::Pivot) {
+      w.key("tilt", s.tilt_deg);
+    }
     if (s.action == StepAction::Shake) {
       w.key("amplitude", s.amplitude_m);
       w.key("frequency", s.frequency_hz);

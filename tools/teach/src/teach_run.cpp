@@ -52,10 +52,8 @@ std::optional<NamedBolt> TeachRun::imu(const ImuSample& sample) {
   tracker_->update_imu(sample);
   const TrackState& s = tracker_->state();
   if (params_.pivot) {
-    if (s.valid) {
-      pivot_points_.push_back(to_eigen(s.position));
-      pivot_orientations_.push_back(to_eigen(s.orientation));
-    }
+    pivot_sample(s);
+    previous_state_ = s;
     return std::nullopt;
   }
   if (done()) {
@@ -73,6 +71,7 @@ void TeachRun::position(const PositionSample& sample) {
   if (sample.valid) {
     tracker_->update_position(sample);
     teacher_.balancer(to_eigen(sample.p), sample.t);
+    pending_reading_ = sample;
   }
 }
 
@@ -80,8 +79,51 @@ std::string TeachRun::next_id() const {
   return done() || params_.pivot ? std::string() : params_.ids[taught_.size()];
 }
 
+void TeachRun::pivot_sample(const TrackState& s) {
+  const auto close = [this] {
+    if (pivot_span_.turned_rad > pivot_best_.turned_rad) {
+      pivot_best_ = std::move(pivot_span_);
+    }
+    pivot_span_ = PivotSpan{};
+    pivot_open_ = false;
+  };
+  if (!s.valid || s.in_holder) {
+    close();
+    return;
+  }
+  if (!pivot_open_) {
+    if (!s.stationary) {
+      return; // the tool comes to rest with its tip in the cup first
+    }
+    pivot_open_ = true;
+    pivot_anchor_ = to_eigen(s.tip);
+  }
+  if ((to_eigen(s.tip) - pivot_anchor_).norm() > params_.pivot_radius_m) {
+    close(); // the tip left the cup
+    return;
+  }
+  if (!pending_reading_ || !previous_state_.valid || previous_state_.t > pending_reading_->t ||
+      s.t < pending_reading_->t || s.t <= previous_state_.t) {
+    return; // a reading between two valid tracker states is what the fit takes
+  }
+  const double f = static_cast<double>(pending_reading_->t - previous_state_.t) /
+                   static_cast<double>(s.t - previous_state_.t);
+  const Eigen::Quaterniond q =
+      to_eigen(previous_state_.orientation).slerp(f, to_eigen(s.orientation));
+  const Eigen::Vector3d point = to_eigen(pending_reading_->p);
+  pending_reading_.reset();
+  if (!pivot_span_.orientations.empty()) {
+    pivot_span_.turned_rad =
+        std::max(pivot_span_.turned_rad, pivot_span_.orientations.front().angularDistance(q));
+  }
+  pivot_span_.points.push_back(point);
+  pivot_span_.orientations.push_back(q);
+}
+
 fusion::PivotResult TeachRun::pivot(const fusion::PivotParams& params) const {
-  return fusion::pivot_calibration(pivot_points_, pivot_orientations_, params);
+  const PivotSpan& span =
+      pivot_span_.turned_rad > pivot_best_.turned_rad ? pivot_span_ : pivot_best_;
+  return fusion::pivot_calibration(span.points, span.orientations, params);
 }
 
 std::string describe(const NamedBolt& bolt, const config::Station* reference) {

@@ -91,6 +91,23 @@ private:
   double angle_;
 };
 
+/// Pivot calibration: the tip resting in a cup at `cup`, the tool tilted about the
+/// fixed-frame axis `axis` through it, φ(τ) = A·sin(2π s(τ)) (out to +A, back through 0
+/// to −A, and home, at rest at both ends; s the minimum-jerk timing).
+class PivotSegment final : public MotionSegment {
+public:
+  PivotSegment(const Eigen::Vector3d& cup, const Eigen::Vector3d& p0, const Eigen::Quaterniond& q0,
+               const Eigen::Vector3d& axis, double amplitude, double duration);
+  ToolMotion at(double tau) const override;
+
+private:
+  Eigen::Vector3d cup_;
+  Eigen::Vector3d arm_; ///< p0 − cup: the tracked point from the cup, fixed frame
+  Eigen::Quaterniond q0_;
+  Eigen::Vector3d axis_;
+  double amplitude_;
+};
+
 /// Hand shaking (thesis Fig. 5-5 c): low-frequency, large oscillation of the
 /// real pose, faded in and out by sin⁴(πτ/T) so acceleration stays continuous.
 struct ShakeShape {

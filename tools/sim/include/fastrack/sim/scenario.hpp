@@ -15,11 +15,11 @@ namespace fastrack::sim {
 
 using config::Vec3;
 
-enum class StepAction { Fasten, Attempt, Idle, FreeRun, Shake, Spin, Home };
+enum class StepAction { Fasten, Attempt, Idle, FreeRun, Shake, Spin, Home, Pivot };
 
 struct ScenarioStep {
   StepAction action = StepAction::Idle;
-  std::string bolt;      ///< fasten, attempt; optional for freerun
+  std::string bolt;      ///< fasten, attempt, pivot (the cup sits on it); optional for freerun
   bool result_ok = true; ///< fasten: the tool controller's result
   std::optional<double>
       duration; ///< s: rundown (fasten), wait (attempt), idle, freerun, shake, spin
@@ -30,6 +30,7 @@ struct ScenarioStep {
   double turns = 1.0;        ///< spin
   double amplitude_m = 0.03; ///< shake: translation amplitude
   double frequency_hz = 4.0; ///< shake
+  double tilt_deg = 15.0;    ///< pivot: the tool tilted this far each way, about two axes
   int line = 0;              ///< where the step starts in the file
 };
 

@@ -1,7 +1,14 @@
 // One teach-in: a tracker on the station without its bolts, fed the IMU and balancer
 // samples (live from the drivers or from a recorded session), and a BoltTeacher on its
 // output naming the bolts in the order given. Or, for the tip, the tracked point and
-// orientation collected for pivot calibration.
+// orientation collected for pivot calibration (each balancer reading, not the tracker's
+// filtered point, with the tracker's orientation interpolated to its time: the tool
+// turns at up to 0.5 rad/s about the cup, 1 mm of the tip in the 10 ms between two
+// samples): from the moment the tool comes to rest
+// away from the holder (the tip set in the cup) for as long as the tip, with the
+// station's present tip offset, stays within pivot_radius_m of where it came to rest.
+// Of several such spans the one turned furthest is fitted (a hold elsewhere, or the
+// session's other moves, are not a pivot).
 #pragma once
 
 #include <fastrack/config/station.hpp>
@@ -23,6 +30,10 @@ struct TeachRunParams {
   std::string tracker;          ///< empty: the station's [tracker]
   int particles = 0;            ///< 0: the station's
   bool pivot = false;           ///< collect for pivot calibration instead of bolts
+  /// Pivot: the tip stays this close to where the tool came to rest; beyond, the tool is
+  /// lifting out of the cup. The station's tip offset may be off by a few millimetres
+  /// before calibration: tilted ±25°, a 5 mm error moves its tip by 4 mm.
+  double pivot_radius_m = 0.01;
 };
 
 class TeachRun {
@@ -50,8 +61,18 @@ private:
   Eigen::Quaterniond imu_to_tool_;
   fusion::ImuCorrection imu_correction_; ///< the tracker applies it too (make_tracker)
   std::vector<NamedBolt> taught_;
-  std::vector<Eigen::Vector3d> pivot_points_;
-  std::vector<Eigen::Quaterniond> pivot_orientations_;
+  void pivot_sample(const TrackState& s);
+  std::optional<PositionSample> pending_reading_; ///< pivot: waiting for the IMU after it
+  TrackState previous_state_;
+  struct PivotSpan {
+    std::vector<Eigen::Vector3d> points;
+    std::vector<Eigen::Quaterniond> orientations;
+    double turned_rad = 0.0; ///< the largest angle from the span's first orientation
+  };
+  bool pivot_open_ = false;
+  Eigen::Vector3d pivot_anchor_{0, 0, 0};
+  PivotSpan pivot_span_; ///< the open span
+  PivotSpan pivot_best_; ///< the closed span turned furthest
 };
 
 /// "B1: (x, y, z) mm ± spread, axis (…), n samples over s" and, when `reference` has
