@@ -273,6 +273,9 @@ void StationDaemon::on_position(const PositionSample& sample) {
   last_position_ = sample.t;
   ++positions_;
   tracker_->update_position(sample);
+  if (teacher_ && sample.valid) {
+    teacher_->balancer(to_eigen(sample.p), sample.t); // each hold's heading (bolt_teacher.hpp)
+  }
 }
 
 void StationDaemon::on_balancer_event(const balancer::BalancerEvent& event) {
