@@ -234,9 +234,10 @@ TEST(TeachSession, PivotRefusesASessionWithoutAPivotMotion) {
 // tip in a cup on B1, the tool tilted ±25° about two axes), `fastrack teach --pivot` from a
 // station whose tip offset is 8 mm wrong. The bound of issue 14 is 1 mm; measured over seeds
 // 1-8 (tools/acceptance/pivot-seeds): 0.75, 0.78, 1.14, 0.37, 0.68, 1.13, 0.47, 0.84 mm, so
-// 1 mm is NOT met on 2 of 8 (every seed's z is 0.6-0.7 mm short, a bias not yet explained;
-// the balancer's slow error and the tracker's tilt are the suspects). Asserted is what
-// holds, 1.5 mm, on the worst of them (seed 3) and on seed 1.
+// 1 mm is NOT met on 2 of 8. Every seed's z is 0.6-0.7 mm short, and with --ideal sensors
+// it still is (0.5 mm, residual 0.7 mm RMS): a bias of the pipeline, not of the sensors'
+// errors, not yet found. Asserted is what holds, 1.5 mm, on the worst of them (seed 3) and
+// on seed 1.
 std::optional<Eigen::Vector3d> pivot_seed(const testsupport::TempDir& dir, int seed,
                                           double tilt_deg, std::string* err = nullptr) {
   const std::string fastrack = testsupport::fastrack_binary().string();
