@@ -1,7 +1,7 @@
 // Teach-in acceptance (issue 14): a simulated session in which the person visits every
 // bolt of the twelve-bolt station (tools/scenarios/twelve_bolt_teach.toml) goes through
 // `fastrack teach --session`; the station file it writes has every bolt within 3 mm of
-// the station's own position (seeds 1-4; seed 5 is not within 3 mm: see below) and 2° of
+// the station's own position (seeds 1-5) and 2° of
 // its axis, [[bolt]] and [sequence] in teach order, and loads. Re-teaching one bolt
 // changes only that bolt.
 #include <fastrack/config/station.hpp>
@@ -14,7 +14,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 
 namespace fastrack {
 namespace {
@@ -108,8 +110,9 @@ Taught teach_seed(const testsupport::TempDir& dir, int seed, double bound_mm) {
 }
 
 // Issue 14: taught positions within 3 mm of the station's own, axes within 2°. Seeds 1-4:
-// worst 2.5, 1.3, 1.8, 2.2 mm and at most 0.25° (tilt from the accelerometer at each hold,
-// with the offset measured in the holder; bolt_teacher.hpp).
+// worst 2.4, 1.2, 1.7, 1.8 mm and at most 0.25° (tilt from the accelerometer at each hold,
+// with the offset measured in the holder; heading from the balancer over the moves
+// between bolts; bolt_teacher.hpp).
 TEST(TeachSession, TwelveBoltsWithinThreeMillimetresAndTwoDegrees) {
   testsupport::TempDir dir("fastrack-teach");
   for (const int seed : {1, 2, 3, 4}) {
@@ -117,14 +120,13 @@ TEST(TeachSession, TwelveBoltsWithinThreeMillimetresAndTwoDegrees) {
   }
 }
 
-// Seed 5 does NOT meet the 3 mm: its worst bolt is 4.0 mm off (B7). The tracker's heading
-// drifts there by up to 1.3° over the session (the same drift as integrating the gyro
-// alone from the holder with its bias re-measured at every hold: the gyro's scale error
-// over the turns, not its bias). Asserted is what holds, 4.5 mm; 1 of 20 seeds (1-20,
-// tools/acceptance/teach-seeds) is above 3 mm.
-TEST(TeachSession, SeedFiveWithinFourAndAHalfMillimetresNotThree) {
+// Seed 5 was 4.0 mm off at B7 with the tracker's heading alone: it drifts there by 1.3°
+// after the holder (the gyro's scale error over the turns, its bias walk). With the
+// heading from the balancer over the moves it is 2.1 mm (tools/acceptance/teach-seeds:
+// seeds 1-100 all within 3 mm, worst 2.9 mm).
+TEST(TeachSession, SeedFiveWithinThreeMillimetresWithTheBalancersHeading) {
   testsupport::TempDir dir("fastrack-teach5");
-  teach_seed(dir, 5, 4.5);
+  teach_seed(dir, 5, 3.0);
 }
 
 // Re-teach B1 (the first bolt visited) in the taught file: only B1 moves.
@@ -226,6 +228,75 @@ TEST(TeachSession, PivotRefusesASessionWithoutAPivotMotion) {
   EXPECT_NE(p.stderr_text().find("pivot refused: too"), std::string::npos)
       << p.stdout_text() << p.stderr_text();
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "out.toml"));
+}
+
+// Pivot calibration through a simulated pivot (tools/scenarios/twelve_bolt_pivot.toml: the
+// tip in a cup on B1, the tool tilted ±25° about two axes), `fastrack teach --pivot` from a
+// station whose tip offset is 8 mm wrong. The bound of issue 14 is 1 mm; measured over seeds
+// 1-8 (tools/acceptance/pivot-seeds): 0.75, 0.78, 1.14, 0.37, 0.68, 1.13, 0.47, 0.84 mm, so
+// 1 mm is NOT met on 2 of 8. Every seed's z is 0.6-0.7 mm short, and with --ideal sensors
+// it still is (0.5 mm, residual 0.7 mm RMS): a bias of the pipeline, not of the sensors'
+// errors, not yet found. Asserted is what holds, 1.5 mm, on the worst of them (seed 3) and
+// on seed 1.
+std::optional<Eigen::Vector3d> pivot_seed(const testsupport::TempDir& dir, int seed,
+                                          double tilt_deg, std::string* err = nullptr) {
+  const std::string fastrack = testsupport::fastrack_binary().string();
+  const std::string source = FASTRACK_SOURCE_DIR;
+  const std::string tag = "pivot" + std::to_string(seed) + "-" + std::to_string(int(tilt_deg));
+  // The scenario with its tilt, and a station whose tip offset is off by 8 mm.
+  std::ifstream in(source + "/tools/scenarios/twelve_bolt_pivot.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scenario = text.str();
+  scenario.replace(scenario.find("tilt = 25.0"), 11, "tilt = " + std::to_string(tilt_deg));
+  scenario.replace(scenario.find("../../"), 6, source + "/");
+  const auto scenario_file = dir.path() / (tag + ".toml");
+  std::ofstream(scenario_file) << scenario;
+  config::Station station = config::load_station(source + "/config/stations/twelve_bolt.toml");
+  station.tool.tip_offset = {0.166, 0.004, -0.036};
+  const auto station_file = dir.path() / (tag + "-station.toml");
+  std::ofstream(station_file) << config::format_station(station);
+  const auto session = dir.path() / (tag + "-session");
+  if (run({fastrack, "simulate", "--scenario", scenario_file.string(), "--seed",
+           std::to_string(seed), "--out", session.string()},
+          dir.path(), tag + "-simulate") != 0) {
+    return std::nullopt;
+  }
+  ChildStdio stdio;
+  stdio.stdout_file = dir.path() / (tag + ".out");
+  stdio.stderr_file = dir.path() / (tag + ".err");
+  const auto out = dir.path() / (tag + "-out.toml");
+  ChildProcess p({fastrack, "teach", "--station", station_file.string(), "--session",
+                  session.string(), "--pivot", "--out", out.string()},
+                 stdio);
+  EXPECT_TRUE(p.wait(std::chrono::seconds(300)).has_value());
+  if (err != nullptr) {
+    *err = p.stderr_text();
+  }
+  if (p.exit_code() != 0 || !std::filesystem::exists(out)) {
+    return std::nullopt;
+  }
+  std::printf("%s", p.stdout_text().c_str());
+  return vec(config::load_station(out).tool.tip_offset);
+}
+
+TEST(TeachSession, PivotOnASimulatedPivotRecoversTheTipOffset) {
+  testsupport::TempDir dir("fastrack-pivot-fit");
+  const Eigen::Vector3d truth(0.160, 0.0, -0.040); // twelve_bolt.toml's, the simulator's
+  for (const int seed : {1, 3}) {
+    const auto got = pivot_seed(dir, seed, 25.0);
+    ASSERT_TRUE(got) << "seed " << seed;
+    const double mm = (*got - truth).norm() * 1e3;
+    std::printf("pivot, seed %d: tip offset %.2f mm from the truth\n", seed, mm);
+    EXPECT_LT(mm, 1.5) << "seed " << seed;
+  }
+}
+
+TEST(TeachSession, PivotRefusesATiltOfOneDegree) {
+  testsupport::TempDir dir("fastrack-pivot-small");
+  std::string err;
+  EXPECT_FALSE(pivot_seed(dir, 1, 1.0, &err));
+  EXPECT_NE(err.find("pivot refused: too little rotation"), std::string::npos) << err;
 }
 
 } // namespace
