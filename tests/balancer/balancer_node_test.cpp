@@ -79,7 +79,7 @@ struct SimulatedEncoders {
   std::array<TimeNs, 3> sent_heartbeat{};
   bool tpdo = true;
   int nmt_starts = 0;
-  Eigen::Vector3d position{0.30, -0.20, 0.90};
+  Vec3 position{0.30, -0.20, 0.90};
 };
 
 struct BusHarness {

@@ -53,10 +53,10 @@ struct Station {
   }
   TrackState at_due() const {
     TrackState s;
-    s.tip = Eigen::Vector3d(0.5, 0.5, 0.5); // no bolt due (cycle over): somewhere else
+    s.tip = Vec3(0.5, 0.5, 0.5); // no bolt due (cycle over): somewhere else
     if (il.status().due_bolt != kNoBolt) {
       const auto& p = config.bolts[static_cast<std::size_t>(il.status().due_bolt)].position;
-      s.tip = Eigen::Vector3d(p[0], p[1], p[2]);
+      s.tip = Vec3(p[0], p[1], p[2]);
     }
     s.tip_sigma = 0.002;
     s.valid = true;
@@ -79,7 +79,7 @@ struct Station {
   /// The operator takes the tool off the bolt (after a NOK, before the retry).
   void leave() {
     TrackState away = at_due();
-    away.tip += Eigen::Vector3d(0.0, 0.0, 0.1);
+    away.tip += Vec3(0.0, 0.0, 0.1);
     for (int i = 0; i < 30; ++i) {
       t += 10'000'000;
       record(il.update_track(away, t, {t, t, t}));
