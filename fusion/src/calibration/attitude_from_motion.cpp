@@ -93,8 +93,19 @@ Eigen::VectorXd residuals(const Replay& r, const Eigen::Matrix3d& r0) {
 
 } // namespace
 
+void AttitudeFromMotion::restart_if_full(AttitudeFromMotionState& s) {
+  // The fit's attitude is the last kept sample's, so the kept samples must end now:
+  // a buffer that ran out starts again (clear() keeps the capacity: no allocation).
+  if (s.imu.size() == s.imu.capacity() || s.positions.size() == s.positions.capacity()) {
+    s.imu.clear();
+    s.positions.clear();
+    s.elapsed_s = 0.0;
+  }
+}
+
 void AttitudeFromMotion::reserve(AttitudeFromMotionState& s, double imu_rate_hz) const {
-  const double kept_s = std::max(params_.duration_s, params_.force_only_after_s) + 1.0;
+  // Twice the longest wait: room for a device reading up to twice its stated rate.
+  const double kept_s = 2.0 * std::max(params_.duration_s, params_.force_only_after_s);
   const auto n = static_cast<std::size_t>(std::ceil(kept_s * std::max(imu_rate_hz, 1.0)));
   s.imu.reserve(n);
   s.positions.reserve(n); // a balancer reads no faster than the IMU (wire.md §2)
@@ -102,20 +113,14 @@ void AttitudeFromMotion::reserve(AttitudeFromMotionState& s, double imu_rate_hz)
 
 void AttitudeFromMotion::add_imu(AttitudeFromMotionState& s, const Eigen::Vector3d& rate,
                                  const Eigen::Vector3d& force, TimeNs t, double dt) const {
-  if (s.imu.size() == s.imu.capacity()) {
-    s.full = true;
-    return;
-  }
+  restart_if_full(s);
   s.imu.push_back(MotionImuSample{t, dt, rate, force});
   s.elapsed_s += std::max(dt, 0.0);
 }
 
 void AttitudeFromMotion::add_position(AttitudeFromMotionState& s, const Eigen::Vector3d& position,
                                       TimeNs t) const {
-  if (s.positions.size() == s.positions.capacity()) {
-    s.full = true;
-    return;
-  }
+  restart_if_full(s);
   s.positions.push_back(MotionPositionSample{t, position});
 }
 
@@ -128,9 +133,9 @@ bool AttitudeFromMotion::ready(const AttitudeFromMotionState& s) const {
       !s.positions.empty() &&
       seconds(s.positions.back().t - s.positions.front().t) >= block_pairs_s;
   if (enough_positions) {
-    return s.elapsed_s >= params_.duration_s || s.full;
+    return s.elapsed_s >= params_.duration_s;
   }
-  return s.elapsed_s >= params_.force_only_after_s || s.full;
+  return s.elapsed_s >= params_.force_only_after_s;
 }
 
 AttitudeFromMotionResult AttitudeFromMotion::solve(const AttitudeFromMotionState& s) const {

@@ -69,8 +69,7 @@ struct MotionPositionSample {
 struct AttitudeFromMotionState {
   std::vector<MotionImuSample> imu;
   std::vector<MotionPositionSample> positions;
-  double elapsed_s = 0.0;
-  bool full = false; ///< the reserved capacity ran out: fit what there is
+  double elapsed_s = 0.0; ///< of the kept samples
 };
 
 struct AttitudeFromMotionResult {
@@ -92,7 +91,8 @@ public:
   explicit AttitudeFromMotion(const AttitudeFromMotionParams& params = {})
       : params_(params) {}
 
-  /// Reserves the buffers for duration_s (and the force-only wait) at these rates.
+  /// Reserves the buffers for twice the longest wait at this rate. Should they run out
+  /// (a device reading faster than it said), the kept samples start again.
   void reserve(AttitudeFromMotionState& s, double imu_rate_hz) const;
   /// One IMU sample over (t − dt, t], tool frame: the rate as read (no bias removed).
   void add_imu(AttitudeFromMotionState& s, const Eigen::Vector3d& rate,
@@ -108,6 +108,7 @@ public:
   const AttitudeFromMotionParams& params() const { return params_; }
 
 private:
+  static void restart_if_full(AttitudeFromMotionState& s);
   AttitudeFromMotionParams params_;
 };
 
