@@ -1,6 +1,7 @@
 fastrack_test(fusion_calibration_test UNITY
   SOURCES six_pose_test.cpp nine_param_test.cpp pose_finder_test.cpp gyro_calibration_test.cpp
-          initial_rest_test.cpp pivot_calibration_test.cpp imu_correction_test.cpp
+          initial_rest_test.cpp pivot_calibration_test.cpp pivot_refinement_test.cpp
+          imu_correction_test.cpp
   LIBS fastrack_fusion)
 # The calibrate tool: the guide and the session calibration (imu.log -> report -> station file).
 fastrack_test(fusion_calibration_tool_test

@@ -66,6 +66,28 @@ TEST(PivotCalibration, RecoversTheTipOffsetWithinOneMillimetre) {
   }
 }
 
+TEST(PivotCalibration, TrimsTheEndWhereTheTipLiftsOutOfTheCup) {
+  const Eigen::Vector3d tip(0.165, 0.004, -0.021);
+  const Eigen::Vector3d cup(0.31, -0.42, 0.05);
+  auto s = simulate(tip, cup, 25.0, 40.0, 0.0005, 0.0, false, 7);
+  const PivotResult before = pivot_calibration(s.points, s.orientations);
+  // The last 30 samples: the tip rises out of the cup by up to 9 mm.
+  const std::size_t n = s.points.size();
+  for (std::size_t i = n - 30; i < n; ++i) {
+    s.points[i].z() -= 0.0003 * static_cast<double>(i - (n - 30) + 1);
+  }
+  const PivotResult r = pivot_calibration(s.points, s.orientations);
+  ASSERT_EQ(r.verdict, PivotVerdict::Ok);
+  // The first few of them rose less than the noise (0.5 mm): they stay.
+  EXPECT_GE(r.trimmed, 20);
+  EXPECT_LE(r.trimmed, 30);
+  EXPECT_EQ(r.first, 0);
+  EXPECT_EQ(r.last, static_cast<int>(n) - r.trimmed);
+  EXPECT_LT((r.tip_offset - before.tip_offset).norm(), 0.0002);
+  EXPECT_LT(r.max_residual_m, 0.003);
+  EXPECT_EQ(before.trimmed, 0); // nothing to trim before
+}
+
 TEST(PivotCalibration, ExactDataHasNoResidual) {
   const Eigen::Vector3d tip(0.2, 0.0, 0.01);
   const auto s = simulate(tip, Eigen::Vector3d(0, 0, 0.1), 20.0, 40.0, 0.0, 0.0, false, 3);

@@ -233,11 +233,8 @@ TEST(TeachSession, PivotRefusesASessionWithoutAPivotMotion) {
 // Pivot calibration through a simulated pivot (tools/scenarios/twelve_bolt_pivot.toml: the
 // tip in a cup on B1, the tool tilted ±25° about two axes), `fastrack teach --pivot` from a
 // station whose tip offset is 8 mm wrong. The bound of issue 14 is 1 mm; measured over seeds
-// 1-8 (tools/acceptance/pivot-seeds): 0.75, 0.78, 1.14, 0.37, 0.68, 1.13, 0.47, 0.84 mm, so
-// 1 mm is NOT met on 2 of 8. Every seed's z is 0.6-0.7 mm short, and with --ideal sensors
-// it still is (0.5 mm, residual 0.7 mm RMS): a bias of the pipeline, not of the sensors'
-// errors, not yet found. Asserted is what holds, 1.5 mm, on the worst of them (seed 3) and
-// on seed 1.
+// 1-8 (tools/acceptance/pivot-seeds): 0.17, 0.14, 0.24, 0.10, 0.13, 0.17, 0.14, 0.11 mm, and
+// over 1-100 at worst 0.54 mm. With --ideal sensors it is exact to 0.1 mm.
 std::optional<Eigen::Vector3d> pivot_seed(const testsupport::TempDir& dir, int seed,
                                           double tilt_deg, std::string* err = nullptr) {
   const std::string fastrack = testsupport::fastrack_binary().string();
@@ -288,7 +285,7 @@ TEST(TeachSession, PivotOnASimulatedPivotRecoversTheTipOffset) {
     ASSERT_TRUE(got) << "seed " << seed;
     const double mm = (*got - truth).norm() * 1e3;
     std::printf("pivot, seed %d: tip offset %.2f mm from the truth\n", seed, mm);
-    EXPECT_LT(mm, 1.5) << "seed " << seed;
+    EXPECT_LT(mm, 1.0) << "seed " << seed;
   }
 }
 

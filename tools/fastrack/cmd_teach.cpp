@@ -26,6 +26,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -220,16 +221,29 @@ int run_teach(const TeachArgs& a) {
   if (a.pivot) {
     fusion::PivotParams pp;
     pp.max_condition = a.max_condition;
-    const fusion::PivotResult r = run.pivot(pp);
-    std::printf("pivot: %d samples, rotation %.1f°, condition %.1f, residual rms %.2f mm, max "
-                "%.2f mm\n",
-                r.samples, r.rotation_deg, r.condition, r.rms_residual_m * 1e3,
-                r.max_residual_m * 1e3);
+    const fusion::PivotRefinement refined = run.pivot(pp);
+    const fusion::PivotResult& r = refined.fit;
+    std::printf(
+        "pivot: %d samples (%d at the ends not in the cup), rotation %.1f°, condition "
+        "%.1f, residual rms %.2f mm, max %.2f mm; start orientation corrected by %.2f°, "
+        "gyro bias (%.3f, %.3f, %.3f)°/s, gain (%.2f, %.2f, %.2f) %%; the balancer's reading "
+        "of the cup drifted %.2f mm\n",
+        r.samples, r.trimmed, r.rotation_deg, r.condition, r.rms_residual_m * 1e3,
+        r.max_residual_m * 1e3, refined.start_correction_deg,
+        refined.gyro_bias.x() * 180.0 / std::numbers::pi,
+        refined.gyro_bias.y() * 180.0 / std::numbers::pi,
+        refined.gyro_bias.z() * 180.0 / std::numbers::pi, refined.gyro_gain.x() * 100.0,
+        refined.gyro_gain.y() * 100.0, refined.gyro_gain.z() * 100.0,
+        refined.balancer_drift_m.norm() * 1e3);
     if (r.verdict != fusion::PivotVerdict::Ok) {
       std::cerr << "fastrack teach: pivot refused: " << fusion::to_string(r.verdict);
       if (r.verdict == fusion::PivotVerdict::TooLittleRotation) {
         std::cerr << " (condition " << r.condition << " > " << pp.max_condition
                   << "): turn the tool further, about two axes\n";
+      } else if (r.verdict == fusion::PivotVerdict::NotAPivot &&
+                 refined.fastest_drift_ms > fusion::PivotRefineParams{}.max_drift_rate_ms) {
+        std::cerr << " (the cup's reading moved " << refined.fastest_drift_ms * 1e3
+                  << " mm/s, faster than the balancer's error drifts): keep the tip in the cup\n";
       } else if (r.verdict == fusion::PivotVerdict::NotAPivot) {
         std::cerr << " (residual " << r.rms_residual_m * 1e3 << " mm rms > "
                   << pp.max_rms_residual_m * 1e3 << "): keep the tip in the cup\n";

@@ -52,8 +52,7 @@ std::optional<NamedBolt> TeachRun::imu(const ImuSample& sample) {
   tracker_->update_imu(sample);
   const TrackState& s = tracker_->state();
   if (params_.pivot) {
-    pivot_sample(s);
-    previous_state_ = s;
+    pivot_sample(sample, s);
     return std::nullopt;
   }
   if (done()) {
@@ -71,7 +70,10 @@ void TeachRun::position(const PositionSample& sample) {
   if (sample.valid) {
     tracker_->update_position(sample);
     teacher_.balancer(to_eigen(sample.p), sample.t);
-    pending_reading_ = sample;
+    if (pivot_open_ && sample.t >= span_origin_) {
+      pivot_span_.motion.point_t.push_back(1e-9 * static_cast<double>(sample.t - span_origin_));
+      pivot_span_.motion.points.push_back(to_eigen(sample.p));
+    }
   }
 }
 
@@ -79,7 +81,7 @@ std::string TeachRun::next_id() const {
   return done() || params_.pivot ? std::string() : params_.ids[taught_.size()];
 }
 
-void TeachRun::pivot_sample(const TrackState& s) {
+void TeachRun::pivot_sample(const ImuSample& sample, const TrackState& s) {
   const auto close = [this] {
     if (pivot_span_.turned_rad > pivot_best_.turned_rad) {
       pivot_best_ = std::move(pivot_span_);
@@ -91,39 +93,39 @@ void TeachRun::pivot_sample(const TrackState& s) {
     close();
     return;
   }
+  const Eigen::Quaterniond q = to_eigen(s.orientation);
+  // At rest: the tracker says so, or the tip has stayed put for pivot_still_s (a short
+  // rest in the cup before the turning starts is shorter than the tracker's own test).
+  if (!still_since_ || (to_eigen(s.tip) - still_anchor_).norm() > params_.pivot_still_radius_m) {
+    still_anchor_ = to_eigen(s.tip);
+    still_since_ = s.t;
+  }
+  const bool at_rest =
+      s.stationary || 1e-9 * static_cast<double>(s.t - *still_since_) >= params_.pivot_still_s;
   if (!pivot_open_) {
-    if (!s.stationary) {
+    if (!at_rest) {
       return; // the tool comes to rest with its tip in the cup first
     }
     pivot_open_ = true;
     pivot_anchor_ = to_eigen(s.tip);
+    span_origin_ = sample.t;
+    pivot_span_.first = q;
+    pivot_span_.motion.start = q;
   }
   if ((to_eigen(s.tip) - pivot_anchor_).norm() > params_.pivot_radius_m) {
     close(); // the tip left the cup
     return;
   }
-  if (!pending_reading_ || !previous_state_.valid || previous_state_.t > pending_reading_->t ||
-      s.t < pending_reading_->t || s.t <= previous_state_.t) {
-    return; // a reading between two valid tracker states is what the fit takes
-  }
-  const double f = static_cast<double>(pending_reading_->t - previous_state_.t) /
-                   static_cast<double>(s.t - previous_state_.t);
-  const Eigen::Quaterniond q =
-      to_eigen(previous_state_.orientation).slerp(f, to_eigen(s.orientation));
-  const Eigen::Vector3d point = to_eigen(pending_reading_->p);
-  pending_reading_.reset();
-  if (!pivot_span_.orientations.empty()) {
-    pivot_span_.turned_rad =
-        std::max(pivot_span_.turned_rad, pivot_span_.orientations.front().angularDistance(q));
-  }
-  pivot_span_.points.push_back(point);
-  pivot_span_.orientations.push_back(q);
+  // The rate in the tool frame, calibrated as the tracker has it.
+  pivot_span_.motion.rate_t.push_back(1e-9 * static_cast<double>(sample.t - span_origin_));
+  pivot_span_.motion.rates.push_back(imu_to_tool_ * imu_correction_.gyro(to_eigen(sample.gyro)));
+  pivot_span_.turned_rad = std::max(pivot_span_.turned_rad, pivot_span_.first.angularDistance(q));
 }
 
-fusion::PivotResult TeachRun::pivot(const fusion::PivotParams& params) const {
+fusion::PivotRefinement TeachRun::pivot(const fusion::PivotParams& params) const {
   const PivotSpan& span =
       pivot_span_.turned_rad > pivot_best_.turned_rad ? pivot_span_ : pivot_best_;
-  return fusion::pivot_calibration(span.points, span.orientations, params);
+  return fusion::refine_pivot(span.motion, params);
 }
 
 std::string describe(const NamedBolt& bolt, const config::Station* reference) {

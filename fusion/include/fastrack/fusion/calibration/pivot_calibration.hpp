@@ -5,7 +5,8 @@
 // i.e. [R_i  -I] [t; c] = -p_i, stacked over the samples and solved by linear least
 // squares (SVD). Turning about one axis only leaves t along that axis undetermined;
 // the condition number of the stacked system says how well both are determined, and
-// the fit is refused above PivotParams::max_condition.
+// the fit is refused above PivotParams::max_condition. The span's ends, where the tip
+// settles into the cup or lifts out of it, are trimmed by their residual.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,6 +23,15 @@ struct PivotParams {
   int min_samples = 20;
   /// Refuse above this RMS residual: the tip did not stay in one place (not a pivot).
   double max_rms_residual_m = 0.004;
+  /// The span's ends are trimmed while their residual exceeds this times the median
+  /// residual: about 4σ for a 3-D Gaussian residual, whose norm's median is 1.54σ.
+  double trim_residual_ratio = 2.6;
+  /// ... and this (m): residuals below it are within the balancer's repeatability.
+  double trim_floor_m = 0.0005;
+  /// At most this share of the samples is trimmed; a fit that wants more is refused
+  /// by its residual.
+  double max_trim_fraction = 0.2;
+  int max_trim_passes = 20;
 };
 
 enum class PivotVerdict {
@@ -41,6 +51,9 @@ struct PivotResult {
   double condition = 0.0;
   double rotation_deg = 0.0; ///< largest angle of any sample from the first
   int samples = 0;
+  int trimmed = 0; ///< samples dropped from the span's ends (settling in, lifting out)
+  int first = 0;   ///< the samples fitted: [first, last) of those given
+  int last = 0;
 };
 
 /// `points[i]` and `orientations[i]` are one sample. Both spans must have the same size.

@@ -1,18 +1,16 @@
 // One teach-in: a tracker on the station without its bolts, fed the IMU and balancer
 // samples (live from the drivers or from a recorded session), and a BoltTeacher on its
-// output naming the bolts in the order given. Or, for the tip, the tracked point and
-// orientation collected for pivot calibration (each balancer reading, not the tracker's
-// filtered point, with the tracker's orientation interpolated to its time: the tool
-// turns at up to 0.5 rad/s about the cup, 1 mm of the tip in the 10 ms between two
-// samples): from the moment the tool comes to rest
-// away from the holder (the tip set in the cup) for as long as the tip, with the
-// station's present tip offset, stays within pivot_radius_m of where it came to rest.
-// Of several such spans the one turned furthest is fitted (a hold elsewhere, or the
-// session's other moves, are not a pivot).
+// output naming the bolts in the order given. Or, for the tip, the balancer's readings
+// and the gyro's rates collected for pivot calibration (refine_pivot: the orientation
+// over the pivot from the gyro, its start and bias fitted with the tip offset): from the
+// moment the tool comes to rest away from the holder (the tip set in the cup) for as
+// long as the tip, with the station's present tip offset, stays within pivot_radius_m
+// of where it came to rest. Of several such spans the one turned furthest is fitted (a
+// hold elsewhere, or the session's other moves, are not a pivot).
 #pragma once
 
 #include <fastrack/config/station.hpp>
-#include <fastrack/fusion/calibration/pivot_calibration.hpp>
+#include <fastrack/fusion/calibration/pivot_refinement.hpp>
 #include <fastrack/fusion/tracker.hpp>
 #include <fastrack/teach/bolt_teacher.hpp>
 #include <fastrack/teach/taught_station.hpp>
@@ -34,6 +32,10 @@ struct TeachRunParams {
   /// lifting out of the cup. The station's tip offset may be off by a few millimetres
   /// before calibration: tilted ±25°, a 5 mm error moves its tip by 4 mm.
   double pivot_radius_m = 0.01;
+  /// Pivot: the tip still within this radius for pivot_still_s is a rest (as is the
+  /// tracker's own stationary test, which takes longer).
+  double pivot_still_radius_m = 0.002;
+  double pivot_still_s = 0.3;
 };
 
 class TeachRun {
@@ -51,8 +53,8 @@ public:
   double still_s() const { return teacher_.still_s(); }
   const std::vector<NamedBolt>& taught() const { return taught_; }
   const TrackState& state() const { return tracker_->state(); }
-  /// Pivot mode: the fit over every valid sample so far.
-  fusion::PivotResult pivot(const fusion::PivotParams& params = {}) const;
+  /// Pivot mode: the fit over the span turned furthest so far.
+  fusion::PivotRefinement pivot(const fusion::PivotParams& params = {}) const;
 
 private:
   TeachRunParams params_;
@@ -61,14 +63,15 @@ private:
   Eigen::Quaterniond imu_to_tool_;
   fusion::ImuCorrection imu_correction_; ///< the tracker applies it too (make_tracker)
   std::vector<NamedBolt> taught_;
-  void pivot_sample(const TrackState& s);
-  std::optional<PositionSample> pending_reading_; ///< pivot: waiting for the IMU after it
-  TrackState previous_state_;
+  void pivot_sample(const ImuSample& sample, const TrackState& s);
   struct PivotSpan {
-    std::vector<Eigen::Vector3d> points;
-    std::vector<Eigen::Quaterniond> orientations;
-    double turned_rad = 0.0; ///< the largest angle from the span's first orientation
+    fusion::PivotMotion motion; ///< times in s from span_origin_
+    Eigen::Quaterniond first{1, 0, 0, 0};
+    double turned_rad = 0.0; ///< the largest angle of the tracker's from its first
   };
+  TimeNs span_origin_ = 0;
+  std::optional<TimeNs> still_since_; ///< the tip within pivot_still_radius_m of still_anchor_
+  Eigen::Vector3d still_anchor_{0, 0, 0};
   bool pivot_open_ = false;
   Eigen::Vector3d pivot_anchor_{0, 0, 0};
   PivotSpan pivot_span_; ///< the open span
