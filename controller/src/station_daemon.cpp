@@ -60,21 +60,8 @@ toolctl::ToolControllerParams tool_params(const config::Station& station, const 
 
 std::unique_ptr<fusion::Tracker> build_tracker(const config::Station& station,
                                                const DaemonOptions& o) {
-  fusion::TrackerOptions options;
-  options.particles = o.particles > 0 ? o.particles : station.tracker.particles;
-  // The whole [tracker] section reaches the tracker (issue 10: seed and
-  // use_magnetometer were parsed and then dropped).
-  options.use_magnetometer = station.tracker.use_magnetometer;
-  options.seed = station.tracker.seed;
-  auto tracker = fusion::make_tracker(o.tracker.empty() ? station.tracker.name : o.tracker,
-                                      config::to_station_model(station), options);
-  fusion::TrackerInit init;
-  if (station.tool.holder) {
-    // A cycle starts with the tool taken from its holder: a known pose (thesis §4.4.2).
-    init.mode = fusion::InitMode::Holder;
-  }
-  tracker->reset(init);
-  return tracker;
+  // A cycle starts with the tool taken from its holder: a known pose (thesis §4.4.2).
+  return config::make_station_tracker(station, o.tracker, o.particles);
 }
 
 std::string fault_names(std::uint32_t faults) {
@@ -273,8 +260,11 @@ void StationDaemon::on_position(const PositionSample& sample) {
   last_position_ = sample.t;
   ++positions_;
   tracker_->update_position(sample);
-  if (teacher_ && sample.valid) {
-    teacher_->balancer(to_eigen(sample.p), sample.t); // each hold's heading (bolt_teacher.hpp)
+  if (teacher_) {
+    teach_tracker_->update_position(sample);
+    if (sample.valid) {
+      teacher_->balancer(to_eigen(sample.p), sample.t); // each hold's heading (bolt_teacher.hpp)
+    }
   }
 }
 

@@ -136,6 +136,11 @@ private:
   std::string next_part_id_; ///< given before a cycle starts
   std::string command_who_;  ///< the supervisor behind the command being handled
   std::optional<teach::BoltTeacher> teacher_; ///< teach-in from the page, while active
+  /// The teach-in's own tracker (teach::teach_tracker: no bolts), fed alongside the
+  /// production one: that one corrects the tip onto the station's bolts as they are in
+  /// the file, which would teach a moved bolt where it was.
+  std::unique_ptr<fusion::Tracker> teach_tracker_;
+  void start_teaching(const teach::TeachParams& params);
   /// [calibration]: the tracker applies it itself (make_tracker); the teacher's force too.
   fusion::ImuCorrection imu_correction_ = config::to_imu_correction(station_);
   std::vector<std::string> teach_ids_;

@@ -79,14 +79,19 @@ std::string StationDaemon::teach_next() const {
   return taught_.size() < teach_ids_.size() ? teach_ids_[taught_.size()] : std::string();
 }
 
-void StationDaemon::teach_command(const std::string& verb, const std::string& argument) {
-  const auto holder = [this]() -> std::optional<Eigen::Vector3d> {
-    if (!station_.tool.holder) {
-      return std::nullopt;
-    }
+void StationDaemon::start_teaching(const teach::TeachParams& params) {
+  std::optional<Eigen::Vector3d> holder;
+  if (station_.tool.holder) {
     const auto& t = station_.tool.holder->tip;
-    return Eigen::Vector3d(t[0], t[1], t[2]);
-  };
+    holder = Eigen::Vector3d(t[0], t[1], t[2]);
+  }
+  teacher_.emplace(params, holder);
+  // From the holder where the station has one: a tool not in it starts unknown (the
+  // tracker checks), and is valid again once it has moved (issue 10).
+  teach_tracker_ = teach::teach_tracker(station_, options_.tracker, options_.particles);
+}
+
+void StationDaemon::teach_command(const std::string& verb, const std::string& argument) {
   teach::TeachParams params;
   params.gravity = station_.gravity;
   if (verb == "teach-start") {
@@ -110,7 +115,7 @@ void StationDaemon::teach_command(const std::string& verb, const std::string& ar
     }
     taught_.clear();
     teach_reteach_.clear();
-    teacher_.emplace(params, holder());
+    start_teaching(params);
     teach_message_ = "teach-in: put the tip on " + teach_next() + " and hold still";
     if (station_.tool.holder) {
       // The holds' tilt comes from the accelerometer, its offset from a rest in the holder.
@@ -123,7 +128,7 @@ void StationDaemon::teach_command(const std::string& verb, const std::string& ar
       return;
     }
     if (!teacher_) {
-      teacher_.emplace(params, holder());
+      start_teaching(params);
     }
     teacher_->rearm();
     teach_reteach_ = argument;
@@ -155,6 +160,7 @@ void StationDaemon::teach_command(const std::string& verb, const std::string& ar
     log_line("teach-in: " + teach_message_);
   } else if (verb == "teach-stop") {
     teacher_.reset();
+    teach_tracker_.reset();
     teach_reteach_.clear();
     teach_message_ = "teach-in stopped";
   }
@@ -165,8 +171,10 @@ void StationDaemon::teach_sample(const ImuSample& sample) {
   // (with its offset from a rest in the holder; teach/bolt_teacher.hpp).
   const auto& m = station_.imu.mounting;
   const Eigen::Quaterniond imu_to_tool(m[0], m[1], m[2], m[3]);
-  const auto taught = teacher_->update(
-      tracker_->state(), imu_to_tool.normalized() * imu_correction_.accel(to_eigen(sample.accel)));
+  teach_tracker_->update_imu(sample);
+  const auto taught =
+      teacher_->update(teach_tracker_->state(),
+                       imu_to_tool.normalized() * imu_correction_.accel(to_eigen(sample.accel)));
   if (!taught) {
     return;
   }

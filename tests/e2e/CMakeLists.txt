@@ -4,7 +4,7 @@
 # Their names start with E2e (ctest -R E2e).
 if(TARGET stationd AND TARGET fastrack)
   fastrack_test(e2e_tests UNITY SOURCES station_stack.cpp json_lines.cpp operator_errors_test.cpp
-    sensor_fault_test.cpp tool_down_test.cpp restart_test.cpp under_load_test.cpp
+    sensor_fault_test.cpp tool_down_test.cpp restart_test.cpp under_load_test.cpp teach_test.cpp
     LIBS fastrack_test_support fastrack_replay fastrack_journal fastrack_session fastrack_config
          SQLite::SQLite3
     # One whole station at a time: each runs in real time with its own timing limits

@@ -61,4 +61,22 @@ fusion::StationModel to_station_model(const Station& station) {
   return model;
 }
 
+std::unique_ptr<fusion::Tracker> make_station_tracker(const Station& station,
+                                                      const std::string& name, int particles) {
+  fusion::TrackerOptions options;
+  options.particles = particles > 0 ? particles : station.tracker.particles;
+  // The whole [tracker] section reaches the tracker (issue 10: seed and
+  // use_magnetometer were parsed and then dropped).
+  options.use_magnetometer = station.tracker.use_magnetometer;
+  options.seed = station.tracker.seed;
+  auto tracker = fusion::make_tracker(name.empty() ? station.tracker.name : name,
+                                      to_station_model(station), options);
+  fusion::TrackerInit init;
+  if (station.tool.holder) {
+    init.mode = fusion::InitMode::Holder;
+  }
+  tracker->reset(init);
+  return tracker;
+}
+
 } // namespace fastrack::config

@@ -1,3 +1,4 @@
+#include <fastrack/config/station_model.hpp>
 #include <fastrack/teach/taught_station.hpp>
 
 #include <stdexcept>
@@ -51,6 +52,11 @@ config::Station tracking_only(const config::Station& station) {
   out.bolts.clear();
   out.sequence.clear();
   return out;
+}
+
+std::unique_ptr<fusion::Tracker> teach_tracker(const config::Station& station,
+                                               const std::string& name, int particles) {
+  return config::make_station_tracker(tracking_only(station), name, particles);
 }
 
 } // namespace fastrack::teach

@@ -34,18 +34,9 @@ TeachRun::TeachRun(const config::Station& station, TeachRunParams params)
   if (!params_.pivot && params_.ids.empty()) {
     throw std::invalid_argument("teach: no bolt ids to teach");
   }
-  const config::Station plain = tracking_only(station);
-  fusion::TrackerOptions options;
-  options.particles = params_.particles > 0 ? params_.particles : station.tracker.particles;
-  options.use_magnetometer = station.tracker.use_magnetometer;
-  options.seed = station.tracker.seed;
-  tracker_ = fusion::make_tracker(params_.tracker.empty() ? station.tracker.name : params_.tracker,
-                                  config::to_station_model(plain), options);
-  fusion::TrackerInit init;
-  if (station.tool.holder) {
-    init.mode = fusion::InitMode::Holder; // teaching starts with the tool in its holder
-  }
-  tracker_->reset(init);
+  // Teaching starts with the tool in its holder; the tracker knows no bolts (it would
+  // pull a hold towards the station's old positions: teach_tracker()).
+  tracker_ = teach_tracker(station, params_.tracker, params_.particles);
 }
 
 std::optional<NamedBolt> TeachRun::imu(const ImuSample& sample) {

@@ -5,8 +5,10 @@
 #pragma once
 
 #include <fastrack/config/station.hpp>
+#include <fastrack/fusion/tracker.hpp>
 #include <fastrack/teach/bolt_teacher.hpp>
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,5 +29,9 @@ config::Station reteach(const config::Station& station, const std::vector<NamedB
 /// The station the tracker runs on while teaching: no bolts, no sequence (a bolt
 /// correction would pull the tip to where the old file says the bolt is).
 config::Station tracking_only(const config::Station& station);
+/// The tracker a teach-in runs (fastrack teach, and stationd's page alongside its own):
+/// the station's on tracking_only(station), from the holder where there is one.
+std::unique_ptr<fusion::Tracker> teach_tracker(const config::Station& station,
+                                               const std::string& name = {}, int particles = 0);
 
 } // namespace fastrack::teach
