@@ -86,6 +86,7 @@ StationDaemon::StationDaemon(asio::io_context& io, config::Station station, Daem
     , log_(log)
     , log_writer_(log)
     , tracker_(build_tracker(station_, options_))
+    , teach_tracker_(teach::teach_tracker(station_, options_.tracker, options_.particles))
     , interlock_(station_)
     , journal_(options_.journal, journal::JournalOptions{station_.plant.has_value()},
                [this](const std::string& what) {
@@ -251,6 +252,8 @@ void StationDaemon::on_imu(const ImuSample& sample) {
   deciding_imu_arrival_ = sample.arrival; // an enable decided here is timed from this packet
   handle(interlock_.update_track(tracker_->state(), sample.arrival, links()));
   deciding_imu_arrival_.reset();
+  // After the interlock's decision: the teach-in's tracker is off the enable path.
+  teach_tracker_->update_imu(sample);
   if (teacher_) {
     teach_sample(sample);
   }
@@ -260,11 +263,9 @@ void StationDaemon::on_position(const PositionSample& sample) {
   last_position_ = sample.t;
   ++positions_;
   tracker_->update_position(sample);
-  if (teacher_) {
-    teach_tracker_->update_position(sample);
-    if (sample.valid) {
-      teacher_->balancer(to_eigen(sample.p), sample.t); // each hold's heading (bolt_teacher.hpp)
-    }
+  teach_tracker_->update_position(sample);
+  if (teacher_ && sample.valid) {
+    teacher_->balancer(to_eigen(sample.p), sample.t); // each hold's heading (bolt_teacher.hpp)
   }
 }
 

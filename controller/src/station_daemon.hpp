@@ -120,6 +120,11 @@ private:
   bool stopping_ = false;
 
   std::unique_ptr<fusion::Tracker> tracker_;
+  /// The teach-in's own tracker (teach::teach_tracker: no bolts), fed every sample
+  /// beside the production one (so it is tracking when a teach-in starts, the tool
+  /// anywhere): that one corrects the tip onto the station's bolts as they are in the
+  /// file, which would teach a moved bolt where it was and the next ones off by it.
+  std::unique_ptr<fusion::Tracker> teach_tracker_;
   interlock::Interlock interlock_;
   JournalWriter journal_; ///< writes on its own thread, in order
   std::optional<SessionRecorder> recorder_;
@@ -136,10 +141,6 @@ private:
   std::string next_part_id_; ///< given before a cycle starts
   std::string command_who_;  ///< the supervisor behind the command being handled
   std::optional<teach::BoltTeacher> teacher_; ///< teach-in from the page, while active
-  /// The teach-in's own tracker (teach::teach_tracker: no bolts), fed alongside the
-  /// production one: that one corrects the tip onto the station's bolts as they are in
-  /// the file, which would teach a moved bolt where it was.
-  std::unique_ptr<fusion::Tracker> teach_tracker_;
   void start_teaching(const teach::TeachParams& params);
   /// [calibration]: the tracker applies it itself (make_tracker); the teacher's force too.
   fusion::ImuCorrection imu_correction_ = config::to_imu_correction(station_);

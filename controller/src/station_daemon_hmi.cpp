@@ -86,9 +86,6 @@ void StationDaemon::start_teaching(const teach::TeachParams& params) {
     holder = Eigen::Vector3d(t[0], t[1], t[2]);
   }
   teacher_.emplace(params, holder);
-  // From the holder where the station has one: a tool not in it starts unknown (the
-  // tracker checks), and is valid again once it has moved (issue 10).
-  teach_tracker_ = teach::teach_tracker(station_, options_.tracker, options_.particles);
 }
 
 void StationDaemon::teach_command(const std::string& verb, const std::string& argument) {
@@ -160,7 +157,6 @@ void StationDaemon::teach_command(const std::string& verb, const std::string& ar
     log_line("teach-in: " + teach_message_);
   } else if (verb == "teach-stop") {
     teacher_.reset();
-    teach_tracker_.reset();
     teach_reteach_.clear();
     teach_message_ = "teach-in stopped";
   }
@@ -171,7 +167,6 @@ void StationDaemon::teach_sample(const ImuSample& sample) {
   // (with its offset from a rest in the holder; teach/bolt_teacher.hpp).
   const auto& m = station_.imu.mounting;
   const Eigen::Quaterniond imu_to_tool(m[0], m[1], m[2], m[3]);
-  teach_tracker_->update_imu(sample);
   const auto taught =
       teacher_->update(teach_tracker_->state(),
                        imu_to_tool.normalized() * imu_correction_.accel(to_eigen(sample.accel)));
