@@ -107,6 +107,10 @@ void TeachRun::pivot_sample(const ImuSample& sample, const TrackState& s) {
     close(); // the tip left the cup
     return;
   }
+  if (1e-9 * static_cast<double>(sample.t - span_origin_) > params_.pivot_max_s) {
+    close(); // a tool left lying still, not a pivot: the span starts again
+    return;
+  }
   // The rate in the tool frame, calibrated as the tracker has it.
   pivot_span_.motion.rate_t.push_back(1e-9 * static_cast<double>(sample.t - span_origin_));
   pivot_span_.motion.rates.push_back(imu_to_tool_ * imu_correction_.gyro(to_eigen(sample.gyro)));

@@ -36,6 +36,9 @@ struct TeachRunParams {
   /// tracker's own stationary test, which takes longer).
   double pivot_still_radius_m = 0.002;
   double pivot_still_s = 0.3;
+  /// Pivot: a span is at most this long (s). A pivot takes seconds; a longer one is a
+  /// tool lying still, and the fit's size grows with the span (a knot a second).
+  double pivot_max_s = 30.0;
 };
 
 class TeachRun {
