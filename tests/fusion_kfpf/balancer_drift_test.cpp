@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace fastrack::fusion {
 namespace {
@@ -40,8 +41,8 @@ TEST(BalancerDrift, SeatMeasuresTheErrorAndTheRestItsRate) {
     ASSERT_TRUE(d.measure_at_rest(reading(seat, e0, rate, t)));
   }
   EXPECT_LT((d.offset() - (e0 + rate * t)).norm(), 0.0005);
-  // The rate is a Gauss–Markov process (τ 3 s): a steady one is learnt shrunk, but
-  // with its direction.
+  // The rate is a random process (the oscillator's): a steady one is learnt shrunk,
+  // but with its direction.
   EXPECT_GT(d.rate().dot(rate) / rate.squaredNorm(), 0.3);
   EXPECT_LT(d.rate().dot(rate) / rate.squaredNorm(), 1.1);
   // Lifted: 2 s of motion the estimate cannot see; it runs on at the rate it learnt
@@ -53,7 +54,76 @@ TEST(BalancerDrift, SeatMeasuresTheErrorAndTheRestItsRate) {
     d.predict(kDt);
   }
   EXPECT_GT((d.offset() - held).dot(rate), 0.0);
-  EXPECT_GT(std::sqrt(d.offset_covariance().trace()), 1.5 * sigma_seated);
+  // (The offset wanders through its rate only, and the rest measured the rate: it
+  // grows back smoothly, 1.36× in these 2 s.)
+  EXPECT_GT(std::sqrt(d.offset_covariance().trace()), 1.25 * sigma_seated);
+}
+
+// The thesis' error (Fig. 6-15): per axis a sinusoid of amplitude 7 mm / √3.
+Eigen::Vector3d sinusoid_error(const Eigen::Vector3d& w, const Eigen::Vector3d& phase, double t) {
+  return kSigma * Eigen::Vector3d(std::sin(w.x() * t + phase.x()), std::sin(w.y() * t + phase.y()),
+                                  std::sin(w.z() * t + phase.z()));
+}
+
+TEST(BalancerDrift, UnseenTheErrorIsPredictedToSwingBackNotHeld) {
+  // Seated 3 s while the error passes the top of its swing, then 6 s of motion that
+  // nothing observes (a free-run, a change of face). The error turns back; a model
+  // that holds the last offset (or relaxes it over 30 s) is off by what it turned.
+  const Eigen::Vector3d seat(0.13, -0.30, 0.21);
+  for (const double w : {0.1, 0.15, 0.3}) { // the thesis' three frequencies
+    SCOPED_TRACE(w);
+    const Eigen::Vector3d ws = Eigen::Vector3d::Constant(w);
+    // At the top of the swing at t = 3 s on x, rising on y, falling on z.
+    const Eigen::Vector3d phase(std::numbers::pi / 2 - 3.0 * w, -3.0 * w,
+                                std::numbers::pi - 3.0 * w);
+    BalancerDrift d = fresh();
+    double t = 0.0;
+    d.measure_at_rest(seat + sinusoid_error(ws, phase, t));
+    d.seat(seat);
+    for (int k = 0; k < 300; ++k) {
+      t += kDt;
+      d.predict(kDt);
+      ASSERT_TRUE(d.measure_at_rest(seat + sinusoid_error(ws, phase, t)));
+    }
+    const Eigen::Vector3d held = d.offset();
+    d.end_rest();
+    for (int k = 0; k < 600; ++k) {
+      t += kDt;
+      d.predict(kDt);
+    }
+    const Eigen::Vector3d truth = sinusoid_error(ws, phase, t);
+    EXPECT_LT((d.offset() - truth).norm(), 0.8 * (held - truth).norm())
+        << "predicted " << d.offset().transpose() << " truth " << truth.transpose();
+    // Past its top, the x error is predicted to come back down.
+    EXPECT_LT(d.offset().x(), held.x() - 0.1 * kSigma);
+  }
+}
+
+TEST(BalancerDrift, LongUnseenTheEstimateReturnsToThePrior) {
+  // The process noise keeps the oscillator at its stationary spread: σₑ for the
+  // offset, ωσₑ for the rate, whatever the step.
+  BalancerDriftParams params;
+  for (const double step : {0.01, 0.5, 7.0}) {
+    SCOPED_TRACE(step);
+    BalancerDrift d = fresh(params);
+    const Eigen::Vector3d seat(0.0, 0.0, 0.0);
+    d.measure_at_rest({0.003, 0.0, -0.002});
+    d.seat(seat);
+    for (int k = 0; k < 100; ++k) { // 1 s seated: beyond the roll-back of end_rest()
+      d.predict(kDt);
+      ASSERT_TRUE(d.measure_at_rest({0.003, 0.0, -0.002}));
+    }
+    d.end_rest();
+    ASSERT_LT(d.offset_covariance()(0, 0), 0.1 * kSigma * kSigma);
+    for (double t = 0.0; t < 300.0; t += step) {
+      d.predict(step);
+    }
+    EXPECT_NEAR(d.offset_covariance()(0, 0), kSigma * kSigma, 0.02 * kSigma * kSigma);
+    EXPECT_NEAR(d.offset_covariance()(2, 2), kSigma * kSigma, 0.02 * kSigma * kSigma);
+    EXPECT_LT(d.offset().norm(), 0.01 * kSigma);
+    const double rate_sigma = params.frequency_rad_s * kSigma;
+    EXPECT_LT(d.rate().norm(), 0.01 * rate_sigma);
+  }
 }
 
 TEST(BalancerDrift, ARestWithoutASeatLearnsTheRateNotTheOffset) {
@@ -69,8 +139,10 @@ TEST(BalancerDrift, ARestWithoutASeatLearnsTheRateNotTheOffset) {
     ASSERT_TRUE(d.measure_at_rest(reading(point, e0, rate, t)));
   }
   // The rest point is unknown, so the offset stays as uncertain as it was: it has
-  // only followed the reading's change (rate·t), not found e0.
-  EXPECT_NEAR(d.offset().y(), rate.y() * t, 0.0005);
+  // only followed the reading's change (rate·t), not found e0, and the error being
+  // zero-mean, the change is taken about zero (from −½ to +½ of it, about).
+  EXPECT_GT(d.offset().y(), 0.3 * rate.y() * t);
+  EXPECT_LT(d.offset().y(), 0.7 * rate.y() * t);
   EXPECT_NEAR(d.offset().x(), 0.0, 0.0005);
   EXPECT_GT(std::sqrt(d.offset_covariance()(0, 0)), 0.8 * kSigma);
   EXPECT_GT(d.rate().y(), 0.3 * rate.y());

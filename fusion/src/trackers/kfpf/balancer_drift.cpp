@@ -26,24 +26,36 @@ void BalancerDrift::reset(const BalancerDriftParams& params, double sigma_m, dou
   x_.setZero();
   p_.setZero();
   p_.topLeftCorner<3, 3>() = offset_var_ * Eigen::Matrix3d::Identity();
-  p_.block<3, 3>(3, 3) =
-      params_.rate_sigma_ms * params_.rate_sigma_ms * Eigen::Matrix3d::Identity();
+  // The rate's stationary spread is ωσₑ (a sinusoid's rate and offset RMS are Aω/√2
+  // and A/√2).
+  const double w = std::max(params_.frequency_rad_s, 1e-3); // as predict() has it
+  p_.block<3, 3>(3, 3) = w * w * offset_var_ * Eigen::Matrix3d::Identity();
 }
 
 void BalancerDrift::predict(double dt) {
   if (dt <= 0.0) {
     return;
   }
-  // x ← F x, P ← F P Fᵀ + Q with F = [[ρₑI, dt·I, 0], [0, ρᵣI, 0], [0, 0, I]]
-  // (the rest point does not move) and Q keeping each process at its prior σ.
-  const double re =
-      params_.offset_correlation_s > 0.0 ? std::exp(-dt / params_.offset_correlation_s) : 1.0;
-  const double rr =
-      params_.rate_correlation_s > 0.0 ? std::exp(-dt / params_.rate_correlation_s) : 1.0;
+  // Per axis ė = r, ṙ = −ω²e − 2ζωr + w: x ← F x, P ← F P Fᵀ + Q, with F the exact
+  // transition of that damped oscillator (the rest point does not move) and Q what
+  // keeps the process at its stationary covariance diag(σₑ², ω²σₑ²).
+  const double w = std::max(params_.frequency_rad_s, 1e-3); // no division by zero below
+  const double zeta = std::clamp(params_.damping_ratio, 0.05, 0.95);
+  const double decay = zeta * w;
+  const double wd = w * std::sqrt(1.0 - zeta * zeta);
+  const double envelope = std::exp(-decay * dt);
+  const double c = std::cos(wd * dt);
+  const double sn = std::sin(wd * dt);
+  Eigen::Matrix2d phi;
+  phi << envelope * (c + decay / wd * sn), envelope * sn / wd, -envelope * w * w / wd * sn,
+      envelope * (c - decay / wd * sn);
+  const Eigen::Matrix2d stationary = Eigen::Vector2d(offset_var_, w * w * offset_var_).asDiagonal();
+  const Eigen::Matrix2d q = stationary - phi * stationary * phi.transpose();
   Covariance f = Covariance::Identity();
-  f.topLeftCorner<3, 3>() *= re;
-  f.block<3, 3>(0, 3) = dt * Eigen::Matrix3d::Identity();
-  f.block<3, 3>(3, 3) *= rr;
+  f.topLeftCorner<3, 3>() *= phi(0, 0);
+  f.block<3, 3>(0, 3) = phi(0, 1) * Eigen::Matrix3d::Identity();
+  f.block<3, 3>(3, 0) = phi(1, 0) * Eigen::Matrix3d::Identity();
+  f.block<3, 3>(3, 3) *= phi(1, 1);
   x_ = f * x_;
   p_ = f * p_ * f.transpose();
   if (resting_) {
@@ -54,10 +66,11 @@ void BalancerDrift::predict(double dt) {
       newer_ = Snapshot{x_, p_, 0.0, last_reading_};
     }
   }
-  const double rate_var = params_.rate_sigma_ms * params_.rate_sigma_ms;
   for (Eigen::Index i = 0; i < 3; ++i) {
-    p_(i, i) += (1.0 - re * re) * offset_var_;
-    p_(3 + i, 3 + i) += (1.0 - rr * rr) * rate_var;
+    p_(i, i) += q(0, 0);
+    p_(i, 3 + i) += q(0, 1);
+    p_(3 + i, i) += q(1, 0);
+    p_(3 + i, 3 + i) += q(1, 1);
   }
 }
 

@@ -2,16 +2,21 @@
 // thesis). The string encoders' error is not noise: it wanders over tens of
 // seconds within ±max_error (thesis §6.4.1 models it as sinusoids of 0.1, 0.15
 // and 0.3 rad/s, Fig. 6-15; §5.3.3 bounds it by 7 mm). Left alone it is most of
-// the tip error at a bolt. The model is an offset and its rate, each a
-// first-order Gauss–Markov process (as a clock's offset and drift are tracked).
-// Three things observe it:
+// the tip error at a bolt. The model is an offset and its rate, per axis a
+// damped oscillator driven by noise (ė = r, ṙ = −ω²e − 2ζωr + noise): a bounded,
+// zero-mean error that wanders at about ω, whose stationary spread is σₑ (from
+// max_error) for the offset and ωσₑ for the rate (for a sinusoid exactly so).
+// Unseen for a while it swings back through zero as the thesis' sinusoids do,
+// where a first-order model (offset and rate each relaxing, τ 30 s and 3 s) held
+// it near its last value: on the tilted faces the point was 5–7.6 mm off at S1
+// after a free-run, and the tip 9.8 mm. Three things observe it:
 //   - at rest the tool does not move: the reading is the rest point (a state
 //     while the rest lasts) plus the error, so the rest shows the error's rate;
 //   - seated in its holder the rest point is the seat's, known: the error itself;
 //   - at an identified bolt the tip is known, which measures the error and the
 //     orientation together (the part across the lever is shared between them).
-// While the tool moves nothing observes it: the offset runs on at its rate, both
-// relax towards zero and the covariance grows back to the prior.
+// While the tool moves nothing observes it: the oscillator runs on from what the
+// last rest or bolt showed, and the covariance grows back to the prior.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,14 +27,16 @@ namespace fastrack::fusion {
 
 struct BalancerDriftParams {
   bool enabled = true;
-  /// τ of the offset's Gauss–Markov process, s (choice: a few periods of the
-  /// slowest component the thesis models, 2π/0.1 rad/s ≈ 63 s).
-  double offset_correlation_s = 30.0;
-  /// τ of the rate's, s (choice: about a sixth of the fastest period, 2π/0.3 rad/s;
-  /// measured on testbed seeds 1–200 against 5 and 10 s).
-  double rate_correlation_s = 3.0;
-  /// 1σ of the rate per axis, m/s (the thesis' sinusoids: 4 mm · 0.1..0.3 rad/s).
-  double rate_sigma_ms = 0.0008;
+  /// ω of the oscillator, rad/s (choice: the middle of the thesis' sinusoids, 0.1,
+  /// 0.15 and 0.3 rad/s). With σₑ from max_error it sets the rate's spread, ωσₑ
+  /// (7 mm: 0.8 mm/s). Tilted faces, worst tip at rundown start with tool.log
+  /// (median): 10.7 mm (1.73) at ½×, 7.6 (1.52) at 1×, 11.2 (2.90) at 2×; the
+  /// first-order model had 9.8 (2.47).
+  double frequency_rad_s = 0.2;
+  /// ζ of that oscillator (choice: 0.5, a spectrum as broad as the thesis' three
+  /// frequencies about ω). Tilted faces, worst tip with tool.log (median): 8.8 mm
+  /// (1.41) at 0.25, 7.6 (1.52) at 0.5, 8.2 (1.82) at 0.95.
+  double damping_ratio = 0.5;
   double reading_sigma_m = 0.0003; ///< 1σ of one reading at rest, per axis
   /// A reading that has moved more than this (any axis, m) from the reading of the
   /// rest's older snapshot, beyond what max_rate_ms allows over that time, ends the
@@ -58,7 +65,7 @@ public:
   /// Prior: zero error, σ per axis; offset() never exceeds bound in norm.
   void reset(const BalancerDriftParams& params, double sigma_m, double bound_m);
 
-  /// Time passes: the offset runs on at its rate; both relax, the covariance grows.
+  /// Time passes: the oscillator runs on; the covariance grows towards the prior.
   void predict(double dt);
   /// A reading at rest (the first one of a rest starts it). False when the
   /// reading has moved beyond the rest gate: the caller ends the rest. The rest ends with
