@@ -233,7 +233,7 @@ TEST(TeachSession, PivotRefusesASessionWithoutAPivotMotion) {
 // Pivot calibration through a simulated pivot (tools/scenarios/twelve_bolt_pivot.toml: the
 // tip in a cup on B1, the tool tilted ±25° about two axes), `fastrack teach --pivot` from a
 // station whose tip offset is 8 mm wrong. The bound of issue 14 is 1 mm; measured over seeds
-// 1-8 (tools/acceptance/pivot-seeds): 0.17, 0.14, 0.24, 0.10, 0.13, 0.17, 0.14, 0.11 mm, and
+// 1-8 (tools/acceptance/pivot-seeds): 0.14, 0.14, 0.24, 0.10, 0.13, 0.17, 0.14, 0.11 mm, and
 // over 1-100 at worst 0.54 mm. With --ideal sensors it is exact to 0.1 mm.
 std::optional<Eigen::Vector3d> pivot_seed(const testsupport::TempDir& dir, int seed,
                                           double tilt_deg, std::string* err = nullptr) {

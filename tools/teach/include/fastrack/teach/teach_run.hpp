@@ -29,9 +29,11 @@ struct TeachRunParams {
   int particles = 0;            ///< 0: the station's
   bool pivot = false;           ///< collect for pivot calibration instead of bolts
   /// Pivot: the tip stays this close to where the tool came to rest; beyond, the tool is
-  /// lifting out of the cup. The station's tip offset may be off by a few millimetres
-  /// before calibration: tilted ±25°, a 5 mm error moves its tip by 4 mm.
-  double pivot_radius_m = 0.01;
+  /// lifting out of the cup. The station's tip offset may be off by centimetres before
+  /// calibration: tilted ±25°, a 20 mm error moves its tip by 17 mm (at 10 mm, seeds
+  /// with a 20 mm error broke their span and were refused). What the tip does between
+  /// leaving the cup and this radius is trimmed by the fit.
+  double pivot_radius_m = 0.025;
   /// Pivot: the tip still within this radius for pivot_still_s is a rest (as is the
   /// tracker's own stationary test, which takes longer).
   double pivot_still_radius_m = 0.002;
