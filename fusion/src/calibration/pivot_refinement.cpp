@@ -285,7 +285,7 @@ PivotRefinement refine_pivot(const PivotMotion& motion, const PivotParams& param
   }
   const double trim_allowed = params.max_trim_fraction * static_cast<double>(n);
   // The readings as if the cup's reading had stayed where it is at the span's middle.
-  const double middle_s = [&] { return 0.5 * (d.motion.point_t[lo] + d.motion.point_t[hi - 1]); }();
+  const double middle_s = 0.5 * (d.motion.point_t[lo] + d.motion.point_t[hi - 1]);
   std::vector<Eigen::Vector3d> steady(n);
   const auto steady_points = [&](double at) {
     const Eigen::Vector3d reference = cup_at(s, x, at);
