@@ -146,6 +146,15 @@ std::size_t prior_rows(const Span& s) {
   return 6 + 3 * static_cast<std::size_t>(s.knots - 1) +
          3 * static_cast<std::size_t>(std::max(s.knots - 2, 0));
 }
+// The knots' priors, per knot interval: the drift's step (its rate over the interval)
+// and the step's change (the rate's change over it).
+double knot_step_sigma(const PivotRefineParams& refine, const Span& s) {
+  return refine.drift_sigma_ms * s.knot_spacing_s;
+}
+double knot_change_sigma(const PivotRefineParams& refine, const Span& s) {
+  return refine.drift_accel_sigma_ms2 * s.knot_spacing_s * s.knot_spacing_s;
+}
+
 std::size_t residual_count(const Span& s) {
   return 3 * (s.hi - s.lo) + prior_rows(s);
 }
@@ -167,8 +176,8 @@ void residuals(const PivotData& d, const Span& s, const Eigen::VectorXd& x,
   row += 6;
   // The reading's drift as the balancer's slow error moves: its rate within its spread
   // (drift_sigma_ms), and its rate's change between knots within drift_accel_sigma_ms2.
-  const double rate_sigma = refine.drift_sigma_ms * s.knot_spacing_s;
-  const double change_sigma = refine.drift_accel_sigma_ms2 * s.knot_spacing_s * s.knot_spacing_s;
+  const double rate_sigma = knot_step_sigma(refine, s);
+  const double change_sigma = knot_change_sigma(refine, s);
   for (int i = 0; i + 1 < s.knots; ++i, row += 3) {
     r.segment<3>(row) =
         (x.segment<3>(kKnots + 3 * i + 3) - x.segment<3>(kKnots + 3 * i)) / rate_sigma;
@@ -189,44 +198,43 @@ int gauss_newton(const PivotData& d, const Span& s, const PivotRefineParams& ref
   const auto rows = static_cast<Eigen::Index>(residual_count(s));
   const auto unknowns = static_cast<Eigen::Index>(x.size());
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(rows, unknowns);
+  // The knots' columns do not change: the readings and the priors are linear in them.
+  Eigen::Index row = 0;
+  for (std::size_t i = s.lo; i < s.hi; ++i, row += 3) {
+    const auto [left, w] = s.knot_at(d.motion.point_t[i]);
+    for (int a = 0; a < 3; ++a) {
+      j(row + a, kKnots + 3 * left + a) = -(1.0 - w) / refine.point_sigma_m;
+      if (left + 1 < s.knots) {
+        j(row + a, kKnots + 3 * left + 3 + a) = -w / refine.point_sigma_m;
+      }
+    }
+  }
+  row += 6;
+  const double rate_sigma = knot_step_sigma(refine, s);
+  const double change_sigma = knot_change_sigma(refine, s);
+  for (int i = 0; i + 1 < s.knots; ++i, row += 3) {
+    for (int a = 0; a < 3; ++a) {
+      j(row + a, kKnots + 3 * i + a) = -1.0 / rate_sigma;
+      j(row + a, kKnots + 3 * i + 3 + a) = 1.0 / rate_sigma;
+    }
+  }
+  for (int i = 0; i + 2 < s.knots; ++i, row += 3) {
+    for (int a = 0; a < 3; ++a) {
+      j(row + a, kKnots + 3 * i + a) = 1.0 / change_sigma;
+      j(row + a, kKnots + 3 * i + 3 + a) = -2.0 / change_sigma;
+      j(row + a, kKnots + 3 * i + 6 + a) = 1.0 / change_sigma;
+    }
+  }
   int iterations = 0;
   while (iterations < refine.max_iterations) {
     residuals(d, s, x, refine, o, r);
+    // The motion's columns by differences (each evaluation integrates the span once).
     for (int c = 0; c < kKnots; ++c) {
       const double h = kDifferenceStep[c / 3];
       Eigen::VectorXd moved = x;
       moved(c) += h;
       residuals(d, s, moved, refine, o, shifted);
       j.col(c) = (shifted - r) / h;
-    }
-    // The knots: exact (linear), the readings' rows and the priors' rows.
-    residuals(d, s, x, refine, o, r);
-    j.rightCols(unknowns - kKnots).setZero();
-    Eigen::Index row = 0;
-    for (std::size_t i = s.lo; i < s.hi; ++i, row += 3) {
-      const auto [left, w] = s.knot_at(d.motion.point_t[i]);
-      for (int a = 0; a < 3; ++a) {
-        j(row + a, kKnots + 3 * left + a) = -(1.0 - w) / refine.point_sigma_m;
-        if (left + 1 < s.knots) {
-          j(row + a, kKnots + 3 * left + 3 + a) = -w / refine.point_sigma_m;
-        }
-      }
-    }
-    row += 6;
-    const double rate_sigma = refine.drift_sigma_ms * s.knot_spacing_s;
-    const double change_sigma = refine.drift_accel_sigma_ms2 * s.knot_spacing_s * s.knot_spacing_s;
-    for (int i = 0; i + 1 < s.knots; ++i, row += 3) {
-      for (int a = 0; a < 3; ++a) {
-        j(row + a, kKnots + 3 * i + a) = -1.0 / rate_sigma;
-        j(row + a, kKnots + 3 * i + 3 + a) = 1.0 / rate_sigma;
-      }
-    }
-    for (int i = 0; i + 2 < s.knots; ++i, row += 3) {
-      for (int a = 0; a < 3; ++a) {
-        j(row + a, kKnots + 3 * i + a) = 1.0 / change_sigma;
-        j(row + a, kKnots + 3 * i + 3 + a) = -2.0 / change_sigma;
-        j(row + a, kKnots + 3 * i + 6 + a) = 1.0 / change_sigma;
-      }
     }
     const Eigen::VectorXd step = -(j.transpose() * j).ldlt().solve(j.transpose() * r);
     if (!step.allFinite()) {

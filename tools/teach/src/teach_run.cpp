@@ -100,7 +100,6 @@ void TeachRun::pivot_sample(const ImuSample& sample, const TrackState& s) {
     pivot_open_ = true;
     pivot_anchor_ = to_eigen(s.tip);
     span_origin_ = sample.t;
-    pivot_span_.first = q;
     pivot_span_.motion.start = q;
   }
   if ((to_eigen(s.tip) - pivot_anchor_).norm() > params_.pivot_radius_m) {
@@ -114,7 +113,8 @@ void TeachRun::pivot_sample(const ImuSample& sample, const TrackState& s) {
   // The rate in the tool frame, calibrated as the tracker has it.
   pivot_span_.motion.rate_t.push_back(1e-9 * static_cast<double>(sample.t - span_origin_));
   pivot_span_.motion.rates.push_back(imu_to_tool_ * imu_correction_.gyro(to_eigen(sample.gyro)));
-  pivot_span_.turned_rad = std::max(pivot_span_.turned_rad, pivot_span_.first.angularDistance(q));
+  pivot_span_.turned_rad =
+      std::max(pivot_span_.turned_rad, pivot_span_.motion.start.angularDistance(q));
 }
 
 fusion::PivotRefinement TeachRun::pivot(const fusion::PivotParams& params) const {

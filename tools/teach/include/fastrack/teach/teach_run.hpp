@@ -70,9 +70,8 @@ private:
   std::vector<NamedBolt> taught_;
   void pivot_sample(const ImuSample& sample, const TrackState& s);
   struct PivotSpan {
-    fusion::PivotMotion motion; ///< times in s from span_origin_
-    Eigen::Quaterniond first{1, 0, 0, 0};
-    double turned_rad = 0.0; ///< the largest angle of the tracker's from its first
+    fusion::PivotMotion motion; ///< times in s from span_origin_; start: the tracker's
+    double turned_rad = 0.0;    ///< the largest angle of the tracker's from its start
   };
   TimeNs span_origin_ = 0;
   std::optional<TimeNs> still_since_; ///< the tip within pivot_still_radius_m of still_anchor_
